@@ -1,0 +1,30 @@
+cmake_minimum_required(VERSION 3.25)
+project(mimic VERSION 0.1.0 LANGUAGES C CXX)
+
+# mimic: firmware for a Kinect-driven mesh-animation kiosk (see README.md, docs/architecture.md).
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(MIMIC_WERROR "Treat warnings as errors" OFF)
+option(MIMIC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(MIMIC_HOST_TOOLS "Build host-only parts (assimp import, the mimic tool)" ON)
+option(MIMIC_BUILD_TESTS "Build tests" ON)
+option(MIMIC_BUILD_BENCHMARKS "Build Google Benchmark suites" ON)
+
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(MimicOptions)
+include(MimicDependencies)
+
+add_subdirectory(firmware)
+add_subdirectory(platform)
+if(MIMIC_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+include(MimicInstall)

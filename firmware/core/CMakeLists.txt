@@ -1,0 +1,3 @@
+mimic_add_library(mimic_core
+  SOURCES log.cpp atomic_file.cpp
+  DEPS fmt::fmt Threads::Threads)

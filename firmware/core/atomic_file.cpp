@@ -1,0 +1,85 @@
+#include "firmware/core/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "firmware/core/error.hpp"
+
+namespace mimic {
+namespace {
+
+std::string errno_text() { return std::strerror(errno); }
+
+void write_all(int fd, const std::byte* data, std::size_t size, const std::string& where) {
+  while (size > 0) {
+    const ssize_t n = ::write(fd, data, size);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw error_at(where, "write failed: " + errno_text());
+    }
+    data += n;
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+void fsync_directory(const std::filesystem::path& dir) {
+  const int fd = ::open(dir.empty() ? "." : dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;  // Best effort: some filesystems do not allow opening directories.
+  ::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+void write_file_atomic(const std::filesystem::path& path, const std::function<void(int fd)>& fill) {
+  const std::filesystem::path dir = path.parent_path();
+  std::string tmpl = (dir.empty() ? std::filesystem::path(".") : dir).string() + "/." +
+                     path.filename().string() + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw error_at(path.string(), "cannot create a temporary file: " + errno_text());
+  try {
+    fill(fd);
+    if (::fsync(fd) != 0) throw error_at(path.string(), "fsync failed: " + errno_text());
+    ::fchmod(fd, 0644);
+    if (::close(fd) != 0) {
+      ::unlink(tmpl.c_str());
+      throw error_at(path.string(), "close failed: " + errno_text());
+    }
+  } catch (...) {
+    ::close(fd);
+    ::unlink(tmpl.c_str());
+    throw;
+  }
+  if (::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string why = errno_text();
+    ::unlink(tmpl.c_str());
+    throw error_at(path.string(), "rename failed: " + why);
+  }
+  fsync_directory(dir);
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+  write_file_atomic(path, [&](int fd) { write_all(fd, bytes.data(), bytes.size(), path.string()); });
+}
+
+void write_file_atomic(const std::filesystem::path& path, std::string_view text) {
+  write_file_atomic(path, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+std::string read_file(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw error_at(path.string(), "cannot open for reading");
+  std::ostringstream out;
+  out << in.rdbuf();
+  if (in.bad()) throw error_at(path.string(), "read failed");
+  return std::move(out).str();
+}
+
+}  // namespace mimic

@@ -1,0 +1,24 @@
+#pragma once
+// Files written so that a reader never sees half of one: write to a temporary file beside the
+// target, fsync it, rename it over the target, fsync the directory.
+#include <cstddef>
+#include <filesystem>
+#include <functional>
+#include <span>
+#include <string_view>
+
+namespace mimic {
+
+// Writes `bytes` to `path` atomically. Throws mimic::Error naming the path on any failure, and
+// leaves neither a partial target nor the temporary file behind.
+void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes);
+void write_file_atomic(const std::filesystem::path& path, std::string_view text);
+
+// Streams through `fill`, which gets the open file descriptor of the temporary file and writes
+// into it (e.g. libpng); the same guarantees as above.
+void write_file_atomic(const std::filesystem::path& path, const std::function<void(int fd)>& fill);
+
+// Reads a whole file; throws mimic::Error naming it when it cannot.
+std::string read_file(const std::filesystem::path& path);
+
+}  // namespace mimic

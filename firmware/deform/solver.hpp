@@ -1,0 +1,43 @@
+#pragma once
+// The runtime deformation solvers (paper §3.4). A solver is made from a loaded character cache,
+// is given a handle set once (factorizations happen there, in milliseconds), and then each frame
+// turns handle targets into the T control transforms of the BlendSkin (X = W R).
+#include <memory>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace mimic::deform {
+
+class CharacterCache;  // a loaded, validated, memory-mapped bake (cache.hpp)
+
+// One handle: a set of mesh vertices whose centroid is pulled to a target position.
+struct Handle {
+  std::vector<int> vertices;
+};
+
+struct SolverOptions {
+  int iterations = 8;          // local/global iterations a frame (Eq. 9)
+  double handle_weight = 0.3;  // w in |L W R - sigma|^2 + w^2 |Phi W R - C|^2, bbox-relative
+};
+
+class Solver {
+ public:
+  virtual ~Solver() = default;
+  // Sets the handles and factorizes U^T U for them. Targets start at the handles' rest centroids.
+  virtual void set_handles(std::span<const Handle> handles) = 0;
+  // targets: m by 3 handle-centroid targets in model coordinates (m = handle count).
+  // transforms: T by 12 output (BlendSkin layout); also the warm start of the next frame.
+  virtual void solve(const Eigen::Matrix<double, Eigen::Dynamic, 3>& targets,
+                     std::span<float> transforms) = 0;
+  // Back to the rest pose (identity transforms as the warm start).
+  virtual void reset() = 0;
+};
+
+// name: "paper" (Eq. 8-9 as written) or "arap" (ARAP energy in the same reduced space).
+std::unique_ptr<Solver> make_solver(std::string_view name, const CharacterCache& cache,
+                                    const SolverOptions& options = {});
+
+}  // namespace mimic::deform

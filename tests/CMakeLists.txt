@@ -1,0 +1,33 @@
+# Tests: one GoogleTest executable per folder (tests/<area>), labels "slow" (excluded under ASan)
+# and "host" (needs host-only tools; excluded on cross builds).
+include(GoogleTest)
+
+# Where tests find sample data: the build tree's samples (scripts/fetch-samples) and, for tests
+# that say so and skip without it, the team's ../shared/data.
+set(MIMIC_SAMPLES_DIR ${CMAKE_BINARY_DIR}/samples CACHE PATH "Sample meshes fetched at build time")
+get_filename_component(MIMIC_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
+
+# mimic_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+function(mimic_add_test name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main GTest::gmock mimic_warnings)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}"
+    MIMIC_SHARED_DATA_DIR="${MIMIC_SHARED_DATA_DIR}"
+    MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS "${ARG_LABELS}" TIMEOUT ${ARG_TIMEOUT})
+endfunction()
+
+file(GLOB test_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(dir IN LISTS test_dirs)
+  if(IS_DIRECTORY ${dir} AND EXISTS ${dir}/CMakeLists.txt)
+    add_subdirectory(${dir})
+  endif()
+endforeach()
