@@ -16,7 +16,7 @@ option(MIMIC_HOST_TOOLS "Build host-only parts (assimp import, the mimic tool)" 
 option(MIMIC_BUILD_TESTS "Build tests" ON)
 option(MIMIC_BUILD_BENCHMARKS "Build Google Benchmark suites" ON)
 
-list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchains/cmake)
 include(MimicOptions)
 include(MimicDependencies)
 
