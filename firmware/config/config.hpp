@@ -1,0 +1,236 @@
+#pragma once
+// The installer's configuration: characters, mapping presets and the appliance, as plain structs,
+// and the one reader that fills them from TOML (config.cpp is the only translation unit that sees
+// toml++: it costs 5-6 s of compile per unit).
+//
+// Files (configs/ holds the samples; docs in configs/README.md):
+//   appliance  mimic.toml: [display] [kinect] [logging] [buttons] and [[character]] in button
+//              order, each naming a character file and its presets in button order.
+//   character  characters/NAME.toml: mesh, cache, [display] transform and framing, colour,
+//              [[handle]] regions, the preset files.
+//   preset     presets/NAME.toml: per handle the joint(s), axis mask, scale; mirror; [filter].
+//
+// Paths inside a file are relative to that file. "${VAR}" expands from LoadOptions::variables:
+// MIMIC_SAMPLES (the sample data: env MIMIC_SAMPLES, else the build tree's samples/ for a host
+// build, else the installed data dir) and MIMIC_CACHE (env MIMIC_CACHE, else ${MIMIC_SAMPLES}/caches).
+//
+// Units: model coordinates are the mesh file's; camera space is millimetres (core/skeleton.hpp).
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "firmware/core/skeleton.hpp"
+
+namespace mimic::config {
+
+// Where a value was written: for error messages "file:line:column: what was expected".
+struct Where {
+  std::string file;
+  int line = 0;
+  int column = 0;
+  std::string str() const;  // "file:line:column" (or "file" when the line is unknown)
+};
+
+// Every problem found while reading or validating, in the order found. `mimic check` prints all
+// of them; the throwing loaders join them into one mimic::Error.
+struct Diagnostic {
+  Where where;
+  std::string message;  // what is wrong and what was expected
+};
+struct Diagnostics {
+  std::vector<Diagnostic> items;
+  void error(const Where& where, std::string message);
+  bool ok() const { return items.empty(); }
+  std::string str() const;  // one "file:line:column: message" per line
+};
+
+// ---- character ------------------------------------------------------------------------------
+
+// How a handle region is given (paper §3.3: "users can intuitively manipulate handles on a mesh").
+enum class RegionKind : std::uint8_t {
+  sphere,    // the vertices within `radius` of `center` (model coordinates)
+  vertices,  // the vertex indices listed in `vertex_file` (whitespace separated, 0-based)
+  automatic, // a geodesic extremity of the mesh (the one nearest `center`, or the
+             // `rank`-th farthest from the mesh's middle), plus the vertices within `radius` of it
+};
+
+struct HandleRegion {
+  std::string name;  // unique within the character; presets refer to it
+  RegionKind kind = RegionKind::sphere;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();  // sphere; automatic: the hint (if has_hint)
+  bool has_hint = false;                              // automatic: center was given
+  int rank = 0;                                       // automatic without a hint
+  double radius = 0;                                  // sphere, automatic (model units)
+  std::filesystem::path vertex_file;                  // vertices (resolved, absolute)
+  bool anchor = false;  // a fixed anchor: holds still whatever the preset says (e.g. feet)
+  Where where;          // the [[handle]] table
+};
+
+// Model -> view (the display's space: x right on screen, y up, z towards the viewer).
+// From the config: `up` and `facing` name the model axes ("+x", "-y", ...) that point up on the
+// screen and out of it; `yaw` then turns the model about the screen's up axis (degrees).
+struct DisplayTransform {
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // model -> view, orthonormal, det +1
+  std::string up = "+y";
+  std::string facing = "+z";
+  double yaw_degrees = 0;
+  double margin = 0.1;  // framing: the fraction of the frame left around the character's bbox
+  double zoom = 1.0;    // framing: > 1 fills more of the frame
+};
+
+struct Character {
+  std::string name;
+  std::filesystem::path file;   // this character file (absolute)
+  std::filesystem::path mesh;   // resolved mesh path (OFF)
+  std::filesystem::path cache;  // resolved cache path (written by `mimic bake`)
+  DisplayTransform display;
+  Eigen::Vector3f color{0.8f, 0.8f, 0.8f};  // linear RGB 0..1
+  std::vector<HandleRegion> handles;
+  std::vector<std::filesystem::path> presets;  // preset files (resolved, absolute), in order
+  Where where;                                 // the file
+
+  // Index of the handle named `name`, or -1.
+  int handle_index(const std::string& name) const;
+};
+
+// ---- preset ---------------------------------------------------------------------------------
+
+// Eq. 4 and the Kinect SDK's two clamps (NUI_TRANSFORM_SMOOTH_PARAMETERS: fJitterRadius,
+// fMaxDeviationRadius), and how an untracked joint is carried (motion/joint_filter.hpp).
+struct FilterParams {
+  double beta = 0.5;            // smoothing factor of the level, (0, 1]: 1 = no smoothing
+  double gamma = 0.5;           // trend smoothing factor, [0, 1]
+  double prediction = 0.0;      // frames of trend added to the output (0 = Eq. 4 exactly)
+  double jitter_radius = 30.0;  // mm: moves smaller than this are damped (0 = off)
+  double max_deviation = 60.0;  // mm: the output stays this close to the raw input (0 = off)
+  double reacquire_seconds = 0.3;  // a joint tracked again eases from its held position
+};
+
+// Which coordinates of a joint's movement count (Eq. 6: the panel's x/y/z checkboxes).
+struct AxisMask {
+  bool x = true, y = true, z = true;
+  std::string str() const;  // "xyz", "xy", "-" ...
+};
+
+// One row of the mapping matrix M (Eq. 7): handle <- joint(s).
+struct Mapping {
+  std::string handle;         // a handle of the character
+  std::vector<Joint> joints;  // one or more; several joints: the mean of their movements
+  AxisMask axes;
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  // per camera axis, after the mask
+  Where where;
+};
+
+struct Preset {
+  std::string name;
+  std::filesystem::path file;  // absolute
+  std::string description;
+  // true: the visitor's left hand drives what the preset names as right (as in a mirror), and
+  // sideways motion keeps its screen direction; false: the character moves as the visitor would
+  // if turned to face them (motion/retarget.hpp has the arithmetic).
+  bool mirror = true;
+  // Movements are taken relative to this joint so that walking about does not drag the
+  // character; nullopt ("none") = raw camera movement, as in the paper.
+  std::optional<Joint> reference = Joint::HipCenter;
+  double gain = 1.0;            // overall scale on top of the form scaling (Eq. 5)
+  double box_margin = 0.25;     // safety box: the rest bbox grown by this fraction of its diagonal
+  double rest_seconds = 1.0;    // user lost: ease back to rest over this long
+  FilterParams filter;
+  std::vector<Mapping> mappings;
+  Where where;
+};
+
+// ---- appliance ------------------------------------------------------------------------------
+
+enum class ButtonAction : std::uint8_t {
+  next_character, previous_character, next_preset, previous_preset, reset, none
+};
+
+struct Button {
+  int line = 0;  // line offset on the chip
+  ButtonAction action = ButtonAction::none;
+  ButtonAction long_action = ButtonAction::none;  // on a long press (none: same as a short one)
+  Where where;
+};
+
+struct Buttons {
+  std::string chip = "gpiochip0";
+  bool active_low = true;
+  int debounce_ms = 30;
+  int long_press_ms = 800;
+  std::vector<Button> buttons;
+};
+
+struct Display {
+  std::string backend = "kms";  // "kms" (GBM/DRM) | "surfaceless" (offscreen, tests)
+  std::string device = "/dev/dri/card0";
+  int width = 1280, height = 720;
+  int fps = 30;
+};
+
+struct Kinect {
+  std::string source = "device";  // "device" | "replay"
+  std::filesystem::path replay;   // a fakenect dump folder (source = "replay"), resolved
+  int device_index = 0;
+  double tilt_degrees = 0;
+  double lost_seconds = 0.5;  // no skeleton for this long = the user is lost
+};
+
+struct Logging {
+  std::string level = "info";  // "debug" | "info" | "warn" | "error"
+  bool journald = true;
+};
+
+struct ApplianceCharacter {
+  Character character;
+  std::vector<Preset> presets;  // in button order
+  Where where;
+};
+
+struct Appliance {
+  std::filesystem::path file;
+  Display display;
+  Kinect kinect;
+  Logging logging;
+  Buttons buttons;
+  std::vector<ApplianceCharacter> characters;  // in button order
+  std::string solver = "paper";                // deform::make_solver's name
+  int solver_iterations = 8;
+};
+
+// ---- reading --------------------------------------------------------------------------------
+
+struct LoadOptions {
+  std::map<std::string, std::string> variables;  // for "${VAR}" in paths
+};
+// MIMIC_SAMPLES and MIMIC_CACHE as described at the top.
+LoadOptions default_load_options();
+
+// The collecting readers: every problem goes to `diag` with its file:line:column; the result is
+// filled as far as the file allowed (check diag.ok() before trusting it).
+Character read_character(const std::filesystem::path& file, const LoadOptions& options,
+                         Diagnostics& diag);
+Preset read_preset(const std::filesystem::path& file, const Character& character,
+                   const LoadOptions& options, Diagnostics& diag);
+Appliance read_appliance(const std::filesystem::path& file, const LoadOptions& options,
+                         Diagnostics& diag);
+
+// The throwing loaders (the daemon, `mimic render`): mimic::Error holding every diagnostic.
+Character load_character(const std::filesystem::path& file,
+                         const LoadOptions& options = default_load_options());
+Preset load_preset(const std::filesystem::path& file, const Character& character,
+                   const LoadOptions& options = default_load_options());
+Appliance load_appliance(const std::filesystem::path& file,
+                         const LoadOptions& options = default_load_options());
+
+// A preset of `character` by name (its `name`, or its file's stem) or by path (ending ".toml").
+Preset load_preset_named(const Character& character, const std::string& name_or_path,
+                         const LoadOptions& options = default_load_options());
+
+}  // namespace mimic::config
