@@ -383,6 +383,8 @@ Character read_character_table(Reader& r, const toml::table& root) {
   if (auto v = r.string(root, "name", true, "a character file")) c.name = *v;
   if (auto p = r.path(root, "mesh", true, "a character file")) c.mesh = *p;
   if (auto p = r.path(root, "cache", true, "a character file")) c.cache = *p;
+  c.mesh_where = root.get("mesh") ? r.at(*root.get("mesh")) : r.at_file();
+  c.cache_where = root.get("cache") ? r.at(*root.get("cache")) : r.at_file();
   if (const toml::node* n = root.get("color")) {
     if (auto v = r.vec3(*n, "color", 0, 1)) c.color = v->cast<float>();
   }
@@ -392,7 +394,10 @@ Character read_character_table(Reader& r, const toml::table& root) {
     r.error(r.at_file(), "a character needs at least one [[handle]] (name + region)");
   if (auto list = r.strings(root, "presets")) {
     for (const auto& [s, node] : *list)
-      if (auto p = r.path(*node, "presets")) c.presets.push_back(*p);
+      if (auto p = r.path(*node, "presets")) {
+        c.presets.push_back(*p);
+        c.preset_wheres.push_back(r.at(*node));
+      }
   }
   return c;
 }

@@ -94,6 +94,8 @@ struct Character {
   std::vector<HandleRegion> handles;
   std::vector<std::filesystem::path> presets;  // preset files (resolved, absolute), in order
   Where where;                                 // the file
+  Where mesh_where, cache_where;               // the 'mesh' and 'cache' values
+  std::vector<Where> preset_wheres;            // each entry of 'presets'
 
   // Index of the handle named `name`, or -1.
   int handle_index(const std::string& name) const;

@@ -1,0 +1,65 @@
+#include "firmware/config/validate.hpp"
+
+#include <fmt/format.h>
+
+#include "firmware/core/error.hpp"
+#include "firmware/geometry/mesh_io.hpp"
+
+namespace mimic::config {
+
+CharacterCheck check_character(const Character& character, Diagnostics& diag) {
+  CharacterCheck out;
+  std::error_code ec;
+  if (character.mesh.empty()) return out;  // the reader already said so
+  if (!std::filesystem::is_regular_file(character.mesh, ec)) {
+    diag.error(character.mesh_where,
+               fmt::format("mesh file {} does not exist (expected an OFF file; ${{MIMIC_SAMPLES}} "
+                           "is the sample data: run the build's sample fetch or set "
+                           "MIMIC_SAMPLES)", character.mesh.string()));
+  } else {
+    try {
+      out.mesh = geometry::read_off(character.mesh);
+    } catch (const Error& e) {
+      diag.error(character.mesh_where, fmt::format("mesh file unreadable: {}", e.what()));
+    }
+  }
+  for (std::size_t i = 0; i < character.presets.size(); ++i)
+    if (!std::filesystem::is_regular_file(character.presets[i], ec))
+      diag.error(i < character.preset_wheres.size() ? character.preset_wheres[i] : character.where,
+                 fmt::format("preset file {} does not exist", character.presets[i].string()));
+  if (out.mesh) {
+    if (out.mesh->vertex_count() == 0) {
+      diag.error(character.mesh_where, "the mesh has no vertex (expected a triangle mesh)");
+    } else {
+      out.regions = resolve_handle_regions(character, *out.mesh, diag);
+    }
+  }
+  return out;
+}
+
+void check_preset(const Preset& preset, const Character& /*character*/, Diagnostics& diag) {
+  for (const auto& m : preset.mappings) {
+    if (preset.reference)
+      for (Joint j : m.joints)
+        if (j == *preset.reference)
+          diag.error(m.where, fmt::format("handle '{}' follows {}, the preset's reference joint: "
+                                          "its movement relative to itself is always zero "
+                                          "(expected another joint, or reference = \"none\")",
+                                          m.handle, kJointNames[static_cast<std::size_t>(index(j))]));
+    if (!m.axes.x && !m.axes.y && !m.axes.z)
+      diag.error(m.where, fmt::format("handle '{}' has every axis masked (axes = \"-\"): it "
+                                      "never moves (expected at least one of x, y, z)", m.handle));
+    if (m.scale.isZero())
+      diag.error(m.where, fmt::format("handle '{}' has scale 0: it never moves (expected a "
+                                      "non-zero scale)", m.handle));
+  }
+}
+
+void check_appliance(const Appliance& appliance, Diagnostics& diag) {
+  for (const auto& ac : appliance.characters) {
+    check_character(ac.character, diag);
+    for (const auto& p : ac.presets) check_preset(p, ac.character, diag);
+  }
+}
+
+}  // namespace mimic::config

@@ -1,0 +1,32 @@
+#pragma once
+// The validation behind `mimic check`: what the reader cannot see from one file alone. Files
+// present and readable, handle regions non-empty and disjoint on the actual mesh, presets that
+// make sense for their character. Every problem goes to `diag` with the file:line:column of the
+// value at fault and what was expected. (Cache freshness needs the deformation module and is
+// checked by the tool, firmware/tools/cmd_check.cpp.)
+#include <optional>
+#include <vector>
+
+#include "firmware/config/config.hpp"
+#include "firmware/config/handle_regions.hpp"
+#include "firmware/geometry/mesh.hpp"
+
+namespace mimic::config {
+
+struct CharacterCheck {
+  std::optional<geometry::TriMesh> mesh;  // when it could be read
+  std::vector<Region> regions;            // per handle (empty when the mesh could not be read)
+};
+
+// The mesh readable, the regions resolved (non-empty, disjoint), the preset files present.
+CharacterCheck check_character(const Character& character, Diagnostics& diag);
+
+// A preset against its character: a mapped joint that is the reference joint moves by nothing
+// relative to itself; a mapping with every axis masked, or scaled by 0, moves nothing. (Handles
+// the reader already checked: names, anchors, duplicates.)
+void check_preset(const Preset& preset, const Character& character, Diagnostics& diag);
+
+// The appliance: check_character and check_preset for every character and preset it names.
+void check_appliance(const Appliance& appliance, Diagnostics& diag);
+
+}  // namespace mimic::config
