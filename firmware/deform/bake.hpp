@@ -22,6 +22,12 @@ struct BakePhase {
 struct BakeReport {
   std::vector<BakePhase> phases;
   double total_seconds = 0.0;
+  // What was baked (filled by bake()).
+  int vertices = 0;
+  int faces = 0;
+  int transforms = 0;         // T controls
+  int crossed_triangles = 0;  // #C
+  std::uint64_t cache_bytes = 0;
 };
 
 // Called as each phase starts (for a progress line on the terminal).

@@ -147,9 +147,11 @@ class CharacterCache {
                                            std::int64_t cols = -1) const;
   std::span<const SectionView> sections() const;
 
+  struct State;  // opaque: the mapping and the parsed table (cache.cpp)
+
  private:
-  struct State;
   explicit CharacterCache(std::unique_ptr<State> state);
+  void bind_standard_sections();
   std::unique_ptr<State> state_;
 };
 

@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "firmware/deform/eigenfields.hpp"
 #include "firmware/geometry/mesh.hpp"
 
 namespace mimic::deform {
@@ -81,6 +82,16 @@ struct ReducedSpace {
   int slots() const { return static_cast<int>(skin_index.cols()); }
   int crossed_count() const { return static_cast<int>(crossed.size()); }
 };
+
+// Builds the isolines, their loops, the controls, the crossed triangles and the skin from the
+// eigenfields (the part of the bake after the eigensolve). Fields run on up to `threads` threads.
+//   mesh    V #V by 3, F #F by 3 (check_mesh passed)
+//   M       #V by #V lumped mass (for the Eq. 2 projections)
+//   fields  from eigenfields(), n_e = options.fields
+// Throws mimic::Error when the controls would not fit the skin's 16-bit indices.
+ReducedSpace reduced_space_from_fields(const geometry::TriMesh& mesh,
+                                       const Eigen::SparseMatrix<double>& M, Eigenfields fields,
+                                       const ReducedSpaceOptions& options, int threads = 2);
 
 // The sparse interpolation matrix of X = W R, with the rest positions folded in:
 //   W  #V by 4T, W(v, 4t + a) = sum over slots k of v with index t of weight(v,k) * [x_v y_v z_v 1]_a

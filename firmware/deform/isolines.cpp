@@ -1,0 +1,145 @@
+#include "firmware/deform/isolines.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <queue>
+
+namespace mimic::deform {
+namespace {
+
+int find_root(std::vector<int>& parent, int x) {
+  while (parent[x] != x) x = parent[x] = parent[parent[x]];
+  return x;
+}
+
+struct Seed {
+  double distance;
+  int vertex;
+  int label;
+  bool operator>(const Seed& o) const {
+    return distance != o.distance ? distance > o.distance : vertex > o.vertex;
+  }
+};
+
+// Multi-source Dijkstra restricted to edges inside one band; labels #V, -1 where unreached.
+Eigen::VectorXi propagate(const geometry::TriMesh& mesh, const geometry::VertexAdjacency& adj,
+                          const Eigen::VectorXi& band, std::vector<Seed> seeds) {
+  const int n = mesh.vertex_count();
+  Eigen::VectorXi label = Eigen::VectorXi::Constant(n, -1);
+  std::vector<double> best(n, std::numeric_limits<double>::infinity());
+  std::priority_queue<Seed, std::vector<Seed>, std::greater<>> queue(std::greater<>{}, std::move(seeds));
+  while (!queue.empty()) {
+    const Seed s = queue.top();
+    queue.pop();
+    if (label(s.vertex) >= 0) continue;
+    label(s.vertex) = s.label;
+    for (int k = adj.offsets[s.vertex]; k < adj.offsets[s.vertex + 1]; ++k) {
+      const int w = adj.neighbors[k];
+      if (band(w) != band(s.vertex) || label(w) >= 0) continue;
+      const double d = s.distance + (mesh.V.row(w) - mesh.V.row(s.vertex)).norm();
+      if (d < best[w]) {
+        best[w] = d;
+        queue.push({d, w, s.label});
+      }
+    }
+  }
+  return label;
+}
+
+}  // namespace
+
+Eigen::VectorXd evenly_spaced_isovalues(const Eigen::VectorXd& h, int n) {
+  const double lo = h.minCoeff(), hi = h.maxCoeff();
+  Eigen::VectorXd iso(n);
+  for (int j = 0; j < n; ++j) iso(j) = lo + (j + 0.5) * (hi - lo) / n;
+  return iso;
+}
+
+Eigen::VectorXi isovalue_bands(const Eigen::VectorXd& h, const Eigen::VectorXd& isovalues) {
+  Eigen::VectorXi band(h.size());
+  const double* b = isovalues.data();
+  const double* e = b + isovalues.size();
+  for (Eigen::Index v = 0; v < h.size(); ++v)
+    band(v) = static_cast<int>(std::upper_bound(b, e, h(v)) - b);
+  return band;
+}
+
+IsolineLoops isoline_loops(const geometry::TriMesh& mesh, const geometry::FaceAdjacency& FF,
+                           const Eigen::VectorXi& band, int isovalue_count) {
+  IsolineLoops out;
+  out.triangles.resize(isovalue_count);
+  out.loop.resize(isovalue_count);
+  out.loop_count.assign(isovalue_count, 0);
+  for (int f = 0; f < mesh.face_count(); ++f) {
+    const int b0 = band(mesh.F(f, 0)), b1 = band(mesh.F(f, 1)), b2 = band(mesh.F(f, 2));
+    const int lo = std::min({b0, b1, b2}), hi = std::max({b0, b1, b2});
+    for (int j = lo; j < hi; ++j) out.triangles[j].push_back(f);
+  }
+  std::vector<int> slot(mesh.face_count(), -1);
+  for (int j = 0; j < isovalue_count; ++j) {
+    const std::vector<int>& tris = out.triangles[j];
+    for (int i = 0; i < static_cast<int>(tris.size()); ++i) slot[tris[i]] = i;
+    std::vector<int> parent(tris.size());
+    std::iota(parent.begin(), parent.end(), 0);
+    for (int i = 0; i < static_cast<int>(tris.size()); ++i) {
+      const int f = tris[i];
+      for (int k = 0; k < 3; ++k) {
+        const int a = band(mesh.F(f, (k + 1) % 3)), b = band(mesh.F(f, (k + 2) % 3));
+        const int g = FF(f, k);
+        if (g < 0 || std::min(a, b) > j || std::max(a, b) <= j) continue;  // edge not cut by j
+        const int ra = find_root(parent, i), rb = find_root(parent, slot[g]);
+        if (ra != rb) parent[std::max(ra, rb)] = std::min(ra, rb);
+      }
+    }
+    // Loops numbered in order of their first (lowest-index) triangle: reproducible.
+    std::vector<int> id(tris.size(), -1);
+    out.loop[j].resize(tris.size());
+    for (int i = 0; i < static_cast<int>(tris.size()); ++i) {
+      const int r = find_root(parent, i);
+      if (id[r] < 0) id[r] = out.loop_count[j]++;
+      out.loop[j][i] = id[r];
+    }
+    for (int f : tris) slot[f] = -1;
+  }
+  return out;
+}
+
+NearestLoops nearest_loops(const geometry::TriMesh& mesh, const geometry::VertexAdjacency& adjacency,
+                           const Eigen::VectorXd& h, const Eigen::VectorXd& isovalues,
+                           const Eigen::VectorXi& band, const IsolineLoops& loops) {
+  // Labels encode (isovalue, loop) as an offset into a running numbering per isovalue.
+  const int n_iso = static_cast<int>(isovalues.size());
+  std::vector<int> first(n_iso + 1, 0);
+  for (int j = 0; j < n_iso; ++j) first[j + 1] = first[j] + loops.loop_count[j];
+  std::vector<Seed> lower_seeds, upper_seeds;
+  for (int j = 0; j < n_iso; ++j) {
+    for (std::size_t i = 0; i < loops.triangles[j].size(); ++i) {
+      const int f = loops.triangles[j][i];
+      const int label = first[j] + loops.loop[j][i];
+      for (int k = 0; k < 3; ++k) {
+        int u = mesh.F(f, (k + 1) % 3), v = mesh.F(f, (k + 2) % 3);
+        if (band(u) > band(v)) std::swap(u, v);
+        if (band(u) > j || band(v) <= j) continue;
+        // The isoline cuts edge (u, v) at fraction t from u; seed each end with its distance.
+        const double t = (isovalues(j) - h(u)) / (h(v) - h(u));
+        const double length = (mesh.V.row(v) - mesh.V.row(u)).norm();
+        if (band(v) == j + 1) lower_seeds.push_back({(1.0 - t) * length, v, label});
+        if (band(u) == j) upper_seeds.push_back({t * length, u, label});
+      }
+    }
+  }
+  NearestLoops out;
+  out.lower = propagate(mesh, adjacency, band, std::move(lower_seeds));
+  out.upper = propagate(mesh, adjacency, band, std::move(upper_seeds));
+  // Back from the running numbering to the loop index within the isovalue.
+  for (auto* labels : {&out.lower, &out.upper})
+    for (Eigen::Index v = 0; v < labels->size(); ++v) {
+      int& l = (*labels)(v);
+      if (l < 0) continue;
+      const int j = static_cast<int>(std::upper_bound(first.begin(), first.end(), l) - first.begin()) - 1;
+      l -= first[j];
+    }
+  return out;
+}
+
+}  // namespace mimic::deform

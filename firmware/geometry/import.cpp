@@ -1,0 +1,66 @@
+#include "firmware/geometry/import.hpp"
+
+#include <vector>
+
+#include <assimp/Importer.hpp>
+#include <assimp/postprocess.h>
+#include <assimp/scene.h>
+#include <fmt/format.h>
+
+#include "firmware/core/error.hpp"
+#include "firmware/core/log.hpp"
+
+namespace mimic::geometry {
+namespace {
+
+// Appends the triangles of every mesh below `node`, positions moved by the node transforms.
+void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
+             std::vector<double>& V, std::vector<int>& F) {
+  const aiMatrix4x4 transform = parent * node.mTransformation;
+  for (unsigned m = 0; m < node.mNumMeshes; ++m) {
+    const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
+    if (!(mesh.mPrimitiveTypes & aiPrimitiveType_TRIANGLE)) continue;
+    const int base = static_cast<int>(V.size() / 3);
+    for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
+      const aiVector3D p = transform * mesh.mVertices[v];
+      V.insert(V.end(), {static_cast<double>(p.x), static_cast<double>(p.y),
+                         static_cast<double>(p.z)});
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
+      for (int k = 0; k < 3; ++k) F.push_back(base + static_cast<int>(face.mIndices[k]));
+    }
+  }
+  for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], transform, V, F);
+}
+
+}  // namespace
+
+ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptions& options) {
+  const std::string where = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw error_at(where, "cannot read the mesh: no such file");
+  Assimp::Importer importer;
+  // Keep assimp from dropping anything itself: we weld, clean and check ourselves so that every
+  // refusal names the problem.
+  const aiScene* scene = importer.ReadFile(where, aiProcess_Triangulate | aiProcess_SortByPType);
+  if (!scene || !scene->mRootNode)
+    throw error_at(where, fmt::format("cannot read the mesh: {}", importer.GetErrorString()));
+  std::vector<double> V;
+  std::vector<int> F;
+  collect(*scene, *scene->mRootNode, aiMatrix4x4(), V, F);
+  if (F.empty()) throw error_at(where, "the file holds no triangles");
+  ImportResult result;
+  result.mesh.V = Eigen::Map<const Vertices>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);
+  result.mesh.F = Eigen::Map<const Faces>(F.data(), static_cast<Eigen::Index>(F.size() / 3), 3);
+  result.clean = clean_mesh(result.mesh);
+  if (result.clean.welded || result.clean.degenerate_faces || result.clean.unreferenced)
+    log::debug("{}: welded {} vertices, dropped {} collapsed faces and {} unused vertices", where,
+               result.clean.welded, result.clean.degenerate_faces, result.clean.unreferenced);
+  check_mesh(result.mesh, where, options);
+  return result;
+}
+
+}  // namespace mimic::geometry

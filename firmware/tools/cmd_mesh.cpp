@@ -1,0 +1,55 @@
+// `mimic mesh check|subdivide`: inspect a mesh the way the bake will, and make finer test meshes
+// (the samples target builds armadillo-fine.off with `mimic mesh subdivide`).
+#include <memory>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "firmware/core/error.hpp"
+#include "firmware/core/log.hpp"
+#include "firmware/geometry/import.hpp"
+#include "firmware/geometry/mesh_io.hpp"
+#include "firmware/geometry/subdivide.hpp"
+
+namespace mimic::tools {
+namespace {
+
+struct MeshArgs {
+  std::string input;
+  std::string output;
+  int steps = 1;
+};
+
+void run_check(const MeshArgs& a) {
+  const geometry::ImportResult r = geometry::import_mesh(a.input);
+  log::info("{}: {} vertices, {} triangles, bbox diagonal {:.4g}; welded {}, dropped {} collapsed "
+            "faces and {} unused vertices; ready to bake",
+            a.input, r.mesh.vertex_count(), r.mesh.face_count(), geometry::bbox_diagonal(r.mesh.V),
+            r.clean.welded, r.clean.degenerate_faces, r.clean.unreferenced);
+}
+
+void run_subdivide(const MeshArgs& a) {
+  geometry::TriMesh mesh = geometry::import_mesh(a.input).mesh;
+  for (int s = 0; s < a.steps; ++s) mesh = geometry::loop_subdivide(mesh);
+  geometry::write_off(a.output, mesh);
+  log::info("{}: {} Loop step(s) -> {} ({} vertices, {} triangles)", a.input, a.steps, a.output,
+            mesh.vertex_count(), mesh.face_count());
+}
+
+}  // namespace
+
+void register_mesh(CLI::App& app) {
+  auto args = std::make_shared<MeshArgs>();
+  CLI::App* cmd = app.add_subcommand("mesh", "Check or subdivide a mesh");
+  cmd->require_subcommand(1);
+  CLI::App* check = cmd->add_subcommand("check", "Import a mesh and report what the bake would refuse");
+  check->add_option("mesh", args->input, "Mesh file")->required();
+  check->callback([args] { run_check(*args); });
+  CLI::App* sub = cmd->add_subcommand("subdivide", "Loop-subdivide a mesh and write it as OFF");
+  sub->add_option("mesh", args->input, "Mesh file")->required();
+  sub->add_option("-o,--output", args->output, "OFF file to write")->required();
+  sub->add_option("--steps", args->steps, "Subdivision steps")->check(CLI::Range(1, 4));
+  sub->callback([args] { run_subdivide(*args); });
+}
+
+}  // namespace mimic::tools

@@ -1,0 +1,7 @@
+mimic_add_test(test_geometry
+  SOURCES mesh_check_test.cpp subdivide_test.cpp laplacian_properties_test.cpp
+  DEPS mimic_geometry)
+
+if(TARGET mimic_import)
+  mimic_add_test(test_import SOURCES import_test.cpp DEPS mimic_import LABELS host)
+endif()
