@@ -1,0 +1,89 @@
+#pragma once
+// The Kinect v1 through libfreenect, as a capture::DepthSource.
+//
+// One event thread owns every libfreenect call (libfreenect is not thread-safe): it opens the
+// device (by camera serial when given), streams 11-bit depth at 640x480 (RGB only when asked),
+// applies LED requests, and turns callbacks into events on a bounded queue. When the device stops
+// delivering (process_events fails, no frame for `stall_timeout`, a libusb hot-plug "left"
+// notification, or the end of a fakenect dump) it reports `lost`, closes everything and re-opens
+// every `reopen_interval` (at once on a hot-plug "arrived") until frames flow again, then reports
+// `found`. Nothing here blocks longer than the caller's timeout or one process_events call.
+//
+// Under fakenect (the fakenect libfreenect.so first on LD_LIBRARY_PATH, FAKENECT_PATH=DUMP) this
+// very code replays a recording; see fakenect_library_dir().
+#include <chrono>
+#include <condition_variable>
+#include <cstddef>
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+
+#include "firmware/capture/depth_source.hpp"
+
+namespace mimic::kinect {
+
+struct KinectOptions {
+  std::string serial;   // camera serial; empty: the first device
+  bool rgb = false;     // also stream RGB (attached to the next depth frame)
+  std::chrono::milliseconds reopen_interval{1000};
+  std::chrono::milliseconds stall_timeout{2000};  // streaming but no frame this long: lost
+  std::size_t queue_frames = 8;  // frames kept when the consumer is slow (oldest dropped)
+};
+
+class KinectSource final : public capture::DepthSource {
+ public:
+  explicit KinectSource(KinectOptions options = {});
+  ~KinectSource() override;
+  KinectSource(const KinectSource&) = delete;
+  KinectSource& operator=(const KinectSource&) = delete;
+
+  capture::SourceEvent next(std::chrono::milliseconds timeout) override;
+  void set_led(capture::Led led) override;
+  std::string describe() const override;
+  // Frames dropped because the consumer fell behind.
+  std::size_t dropped_frames() const;
+
+  struct Device;  // the open libfreenect context and device (RAII), event-thread only
+
+ private:
+  void run();
+  void post(capture::SourceEvent ev);
+  void on_depth(const void* data, std::uint32_t timestamp);
+  void on_video(const void* data);
+  bool try_open(std::string& why);
+
+  KinectOptions options_;
+  mutable std::mutex mutex_;
+  std::condition_variable ready_;    // events queued
+  std::condition_variable wake_;     // stop or hot-plug arrival
+  std::deque<capture::SourceEvent> queue_;
+  std::size_t dropped_ = 0;
+  bool stop_ = false;
+  bool arrived_ = false;             // a hot-plug arrival since the last open attempt
+  std::string stop_streaming_reason_;  // set by a hot-plug departure
+  std::optional<capture::Led> led_request_;
+  capture::Led led_ = capture::Led::green;
+  std::string opened_serial_;
+
+  // Event-thread state.
+  std::unique_ptr<Device> device_;
+  bool lost_reported_ = false;
+  bool streaming_ = false;           // a frame arrived since the last open
+  std::chrono::steady_clock::time_point last_frame_;
+  capture::DeviceClock clock_;
+  std::uint64_t sequence_ = 0;
+  std::vector<std::uint8_t> rgb_;
+
+  std::thread thread_;  // last: started when everything above exists
+};
+
+// The folder holding fakenect's libfreenect.so for this machine's libfreenect:
+// $MIMIC_FAKENECT_DIR, else <dir of the loaded libfreenect>/fakenect, else
+// /usr/lib/<multiarch>/fakenect. Empty when none has a libfreenect.so.
+std::filesystem::path fakenect_library_dir();
+
+}  // namespace mimic::kinect

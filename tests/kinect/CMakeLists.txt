@@ -1,0 +1,19 @@
+# The libfreenect adapter run against libfreenect's own fakenect: every test of this executable
+# gets the fakenect library first on LD_LIBRARY_PATH (found beside the libfreenect that pkg-config
+# names), and each test runs in its own process (fakenect keeps its playback state in globals).
+set(fakenect_dir ${FREENECT_LIBDIR}/fakenect)
+if(NOT EXISTS ${fakenect_dir}/libfreenect.so)
+  message(STATUS "fakenect not found in ${fakenect_dir}: the Kinect adapter tests are skipped")
+  return()
+endif()
+add_executable(test_kinect kinect_fakenect_test.cpp)
+target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture GTest::gtest GTest::gtest_main
+  GTest::gmock mimic_warnings)
+target_include_directories(test_kinect PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(test_kinect PRIVATE
+  MIMIC_SHARED_DATA_DIR="${MIMIC_SHARED_DATA_DIR}"
+  MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  MIMIC_FAKENECT_LIBRARY_DIR="${fakenect_dir}")
+gtest_discover_tests(test_kinect DISCOVERY_TIMEOUT 60
+  PROPERTIES LABELS "host" TIMEOUT 120
+  ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir}")

@@ -1,0 +1,168 @@
+// The real libfreenect adapter against fakenect (ctest puts fakenect's libfreenect.so first on
+// LD_LIBRARY_PATH; each test runs in its own process). Every wait is bounded.
+#include "platform/kinect/kinect_source.hpp"
+
+#include <dlfcn.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <optional>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <libfreenect.h>
+
+#include "firmware/capture/fakenect_dump.hpp"
+#include "firmware/capture/record.hpp"
+#include "firmware/capture/sensor_model.hpp"
+#include "firmware/core/atomic_file.hpp"
+
+namespace mimic::kinect {
+namespace {
+namespace fs = std::filesystem;
+using capture::SourceEvent;
+using namespace std::chrono_literals;
+
+fs::path openiss() { return fs::path(MIMIC_SHARED_DATA_DIR) / "kinect/openiss-standing"; }
+
+// Fails (not skips) when the test runs against the real libfreenect: ctest sets the library path.
+void expect_fakenect() {
+  Dl_info info{};
+  ASSERT_TRUE(dladdr(reinterpret_cast<void*>(&freenect_init), &info));
+  ASSERT_THAT(info.dli_fname, ::testing::HasSubstr("fakenect"))
+      << "run through ctest, or with LD_LIBRARY_PATH=" << MIMIC_FAKENECT_LIBRARY_DIR;
+}
+
+class FakenectTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    tmp_ = fs::temp_directory_path() /
+           ("mimic-kinect-" + std::to_string(::getpid()) + "-" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(tmp_);
+    fs::create_directories(tmp_);
+  }
+  void TearDown() override { fs::remove_all(tmp_); }
+  void play(const fs::path& dump) { ::setenv("FAKENECT_PATH", dump.c_str(), 1); }
+
+  // Events until the first `lost` (included) or `limit`.
+  std::vector<SourceEvent> drain(capture::DepthSource& source, std::chrono::seconds limit) {
+    std::vector<SourceEvent> events;
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (std::chrono::steady_clock::now() < end) {
+      SourceEvent ev = source.next(200ms);
+      if (ev.kind == SourceEvent::Kind::timeout) continue;
+      events.push_back(std::move(ev));
+      if (events.back().kind == SourceEvent::Kind::lost) break;
+    }
+    return events;
+  }
+
+  // Replays `dump` through the adapter and checks every frame against the files.
+  void expect_complete_replay(const fs::path& dump, std::chrono::seconds limit,
+                              std::optional<int> tilt_half_degrees = std::nullopt) {
+    const capture::DumpIndex index = capture::read_dump_index(dump);
+    play(dump);
+    KinectOptions options;
+    options.queue_frames = 1000;
+    KinectSource source(options);
+    const auto events = drain(source, limit);
+    ASSERT_FALSE(events.empty());
+    EXPECT_EQ(events.back().kind, SourceEvent::Kind::lost) << "the end of the dump is a lost device";
+    std::vector<const capture::DumpEntry*> depth;
+    for (const auto& e : index.entries)
+      if (e.type == 'd') depth.push_back(&e);
+    ASSERT_EQ(static_cast<int>(events.size()) - 1, static_cast<int>(depth.size()));
+    for (std::size_t k = 0; k < depth.size(); ++k) {
+      const capture::DepthFrame& f = events[k].frame;
+      ASSERT_EQ(events[k].kind, SourceEvent::Kind::frame);
+      EXPECT_EQ(f.sequence, k);
+      EXPECT_EQ(f.device_timestamp, depth[k]->timestamp) << "frame " << k;
+      ASSERT_EQ(f.raw, capture::read_depth_file(dump / depth[k]->file)) << "frame " << k;
+      EXPECT_EQ(f.mm[320 * 240], capture::disparity_table()[f.raw[320 * 240]]);
+      if (tilt_half_degrees) {
+        EXPECT_EQ(f.accel.tilt_half_degrees, *tilt_half_degrees);
+        EXPECT_NEAR(f.gravity.norm(), capture::kStandardGravity, 0.05);
+        EXPECT_GT(f.gravity.z(), 0) << "tilted down, gravity leans towards +z";
+      }
+    }
+    EXPECT_EQ(source.dropped_frames(), 0u);
+  }
+
+  fs::path tmp_;
+};
+
+TEST_F(FakenectTest, FindsTheFakenectLibrary) {
+  expect_fakenect();
+  EXPECT_EQ(fakenect_library_dir(), fs::path(MIMIC_FAKENECT_LIBRARY_DIR));
+}
+
+TEST_F(FakenectTest, OpenissRecordingArrivesComplete) {
+  expect_fakenect();
+  if (!fs::exists(openiss() / "INDEX.txt")) GTEST_SKIP() << "shared data absent: " << openiss();
+  expect_complete_replay(openiss(), 30s);
+}
+
+TEST_F(FakenectTest, WrittenDumpArrivesCompleteWithItsAccelerometer) {
+  expect_fakenect();
+  capture::DumpWriter w(tmp_ / "dump");
+  for (int k = 0; k < 10; ++k) {
+    std::vector<std::uint16_t> raw(capture::kDepthPixels);
+    for (int i = 0; i < capture::kDepthPixels; ++i) raw[i] = static_cast<std::uint16_t>((i + 13 * k) % 2048);
+    w.add_accel(1000 + k / 30.0, 2000000u * k, capture::accel_for_tilt(-12));
+    w.add_depth(1000 + k / 30.0, 2000000u * k, raw);
+  }
+  w.finish();
+  expect_complete_replay(tmp_ / "dump", 20s, -24);
+}
+
+TEST_F(FakenectTest, EndOfDumpIsALostDeviceRetriedWithoutHangOrCrash) {
+  expect_fakenect();
+  capture::DumpWriter w(tmp_ / "dump");
+  w.add_depth(1.0, 5, std::vector<std::uint16_t>(capture::kDepthPixels, 700));
+  w.finish();
+  play(tmp_ / "dump");
+  const auto start = std::chrono::steady_clock::now();
+  {
+    KinectOptions options;
+    options.reopen_interval = 300ms;
+    KinectSource source(options);
+    const auto events = drain(source, 10s);
+    ASSERT_EQ(events.size(), 2u);
+    EXPECT_EQ(events[0].kind, SourceEvent::Kind::frame);
+    EXPECT_EQ(events[1].kind, SourceEvent::Kind::lost);
+    EXPECT_THAT(events[1].detail, ::testing::HasSubstr("process_events"));
+    // Re-opening goes on (fakenect has nothing more): no `found`, no frame, no second `lost`.
+    const auto after = drain(source, 2s);
+    EXPECT_TRUE(after.empty());
+    source.set_led(capture::Led::blink_red_yellow);
+  }
+  EXPECT_LT(std::chrono::steady_clock::now() - start, 8s) << "the destructor must not hang";
+}
+
+TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
+  expect_fakenect();
+  if (!fs::exists(openiss() / "INDEX.txt")) GTEST_SKIP() << "shared data absent: " << openiss();
+  const capture::DumpIndex original = capture::read_dump_index(openiss());
+  play(openiss());
+  KinectOptions options;
+    options.queue_frames = 1000;
+    KinectSource source(options);
+  capture::DumpWriter writer(tmp_ / "again");
+  const capture::RecordResult r = capture::record_dump(source, writer, {});
+  EXPECT_THAT(r.ended, ::testing::StartsWith("lost"));
+  const capture::DumpIndex copy = capture::validate_dump(tmp_ / "again");
+  ASSERT_EQ(copy.depth_count(), original.depth_count());
+  std::vector<std::string> a, b;
+  for (const auto& e : original.entries)
+    if (e.type == 'd') a.push_back(read_file(openiss() / e.file));
+  for (const auto& e : copy.entries)
+    if (e.type == 'd') b.push_back(read_file(tmp_ / "again" / e.file));
+  for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "depth file " << k;
+  // The accelerometer state travels too (the recording's last a-*.dump before each frame).
+  EXPECT_EQ(copy.entries.size(), 2u * copy.depth_count());
+}
+
+}  // namespace
+}  // namespace mimic::kinect
