@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 #include <toml++/toml.h>
 
 #include "firmware/core/error.hpp"
@@ -45,6 +46,12 @@ int Character::handle_index(const std::string& handle_name) const {
   for (std::size_t i = 0; i < handles.size(); ++i)
     if (handles[i].name == handle_name) return static_cast<int>(i);
   return -1;
+}
+
+bool Preset::anchors_handle(const std::string& handle) const {
+  for (const auto& a : anchors)
+    if (a == handle) return true;
+  return false;
 }
 
 LoadOptions default_load_options() {
@@ -484,7 +491,7 @@ Preset read_preset_table(Reader& r, const toml::table& root, const Character& c)
   p.file = r.file();
   p.where = r.at_file();
   r.only_keys(root, {"name", "description", "mirror", "reference", "gain", "box_margin",
-                     "rest_seconds", "filter", "map"}, "a preset file");
+                     "rest_seconds", "filter", "map", "anchors"}, "a preset file");
   p.name = r.string(root, "name", false, "a preset file").value_or(r.file().stem().string());
   p.description = r.string(root, "description", false, "a preset file").value_or("");
   if (auto v = r.boolean(root, "mirror")) p.mirror = *v;
@@ -500,6 +507,18 @@ Preset read_preset_table(Reader& r, const toml::table& root, const Character& c)
     p.rest_seconds = *v;
   if (const toml::table* f = r.table(root, "filter")) read_filter(r, *f, p.filter);
   for (const toml::table* m : r.tables(root, "map")) read_mapping(r, *m, c, p);
+  if (auto list = r.strings(root, "anchors")) {
+    for (const auto& [name, node] : *list) {
+      if (c.handle_index(name) < 0)
+        r.error(r.at(*node), fmt::format("'{}' is not a handle of character '{}' (anchors name "
+                                         "handles to hold still)", name, c.name));
+      for (const auto& m : p.mappings)
+        if (m.handle == name)
+          r.error(r.at(*node), fmt::format("handle '{}' is both mapped and anchored (expected "
+                                           "one or the other)", name));
+      p.anchors.push_back(name);
+    }
+  }
   if (p.mappings.empty())
     r.error(r.at_file(), "a preset needs at least one [[map]] (handle <- joint)");
   return p;

@@ -145,7 +145,10 @@ struct Preset {
   double rest_seconds = 1.0;    // user lost: ease back to rest over this long
   FilterParams filter;
   std::vector<Mapping> mappings;
+  std::vector<std::string> anchors;  // handles this preset holds still (beside the character's)
   Where where;
+
+  bool anchors_handle(const std::string& handle) const;
 };
 
 // ---- appliance ------------------------------------------------------------------------------

@@ -62,7 +62,7 @@ RetargetSetup retarget_precompute(const config::Character& character, const conf
     const config::Mapping* map = nullptr;
     for (const auto& m : preset.mappings)
       if (m.handle == character.handles[h].name) map = &m;
-    const bool anchor = character.handles[h].anchor;
+    const bool anchor = character.handles[h].anchor || preset.anchors_handle(character.handles[h].name);
     if (!map && !anchor) continue;  // free: not part of the solver's handle set
     s.handles.push_back(static_cast<int>(h));
     s.anchor.push_back(anchor || !map);

@@ -39,8 +39,9 @@ using Targets = Eigen::Matrix<double, Eigen::Dynamic, 3>;  // m by 3, model coor
 
 // What retarget_step needs, computed once per character and preset.
 struct RetargetSetup {
-  // The solver's handles, in this order: every handle the preset maps, and every anchor
-  // (character.handles indices). Handles neither mapped nor anchored are left free.
+  // The solver's handles, in character order: every handle the preset maps, and every anchor
+  // of the character or the preset (character.handles indices). Handles neither mapped nor
+  // anchored are left free: the solver does not constrain them.
   std::vector<int> handles;
   std::vector<bool> anchor;                // per solver handle
   Targets rest;                            // m by 3 rest centroids
