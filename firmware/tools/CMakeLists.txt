@@ -13,7 +13,7 @@ file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/commands.inc CONTENT "${comman
 file(GLOB tool_support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support_*.cpp)
 add_executable(mimic main.cpp ${command_sources} ${tool_support})
 target_include_directories(mimic PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimic PRIVATE mimic_warnings CLI11::CLI11 mimic_core)
+target_link_libraries(mimic PRIVATE mimic_warnings CLI11::CLI11 mimic_core PkgConfig::PNG)
 # Modules the commands use are linked when they exist (each helper's folder adds its library).
 foreach(lib mimic_geometry mimic_import mimic_deform mimic_capture mimic_kinect mimic_simulate
             mimic_tracking mimic_motion mimic_config mimic_render mimic_display)
