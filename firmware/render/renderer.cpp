@@ -1,0 +1,400 @@
+#include "firmware/render/renderer.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include <GLES3/gl3.h>
+#include <fmt/format.h>
+
+#include "firmware/core/log.hpp"
+#include "firmware/render/framing.hpp"
+#include "firmware/render/gl_object.hpp"
+#include "firmware/render/normals.hpp"
+#include "firmware/render/shaders.hpp"
+#include "firmware/render/skin_attributes.hpp"
+
+namespace mimic::render {
+
+GlesVersion parse_gles_version(const char* version) {
+  GlesVersion v;
+  if (version == nullptr) return v;
+  if (std::sscanf(version, "OpenGL ES %d.%d", &v.major, &v.minor) != 2) return {};
+  return v;
+}
+
+namespace {
+
+constexpr const char* kWhere = "renderer";
+
+GlShader compile(GLenum type, const std::string& source, const char* name) {
+  GlShader shader(glCreateShader(type));
+  const char* text = source.c_str();
+  glShaderSource(shader.get(), 1, &text, nullptr);
+  glCompileShader(shader.get());
+  GLint ok = GL_FALSE;
+  glGetShaderiv(shader.get(), GL_COMPILE_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {};
+    glGetShaderInfoLog(shader.get(), sizeof log, nullptr, log);
+    throw error_at(kWhere, fmt::format("the {} shader does not compile: {}", name, log));
+  }
+  return shader;
+}
+
+GlProgram link(const std::string& vertex, const std::string& fragment, const char* name) {
+  const GlShader vs = compile(GL_VERTEX_SHADER, vertex, name);
+  const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment, name);
+  GlProgram program(glCreateProgram());
+  glAttachShader(program.get(), vs.get());
+  glAttachShader(program.get(), fs.get());
+  glLinkProgram(program.get());
+  GLint ok = GL_FALSE;
+  glGetProgramiv(program.get(), GL_LINK_STATUS, &ok);
+  if (ok != GL_TRUE) {
+    char log[2048] = {};
+    glGetProgramInfoLog(program.get(), sizeof log, nullptr, log);
+    throw error_at(kWhere, fmt::format("the {} program does not link: {}", name, log));
+  }
+  return program;
+}
+
+void set(GLuint program, const char* name, const Eigen::Vector3f& v) {
+  glUniform3f(glGetUniformLocation(program, name), v.x(), v.y(), v.z());
+}
+void set(GLuint program, const char* name, const Eigen::Matrix4f& m) {
+  glUniformMatrix4fv(glGetUniformLocation(program, name), 1, GL_FALSE, m.data());  // column-major
+}
+void set(GLuint program, const char* name, float f) {
+  glUniform1f(glGetUniformLocation(program, name), f);
+}
+void set(GLuint program, const char* name, int i) {
+  glUniform1i(glGetUniformLocation(program, name), i);
+}
+
+void validate(const Character& character) {
+  const deform::BlendSkin& skin = character.skin;
+  if (skin.vertex_count <= 0 || skin.slots <= 0 || skin.transform_count <= 0)
+    throw error_at("character", fmt::format("skin has #V = {}, K = {}, T = {}: all must be > 0",
+                                            skin.vertex_count, skin.slots, skin.transform_count));
+  if (skin.rest.size() != static_cast<std::size_t>(skin.vertex_count) * 3)
+    throw error_at("character", fmt::format("rest positions hold {} floats, expected #V x 3 = {}",
+                                            skin.rest.size(), skin.vertex_count * 3));
+  if (character.faces.empty() || character.faces.size() % 3 != 0)
+    throw error_at("character", fmt::format("faces hold {} indices, expected #F x 3 with #F > 0",
+                                            character.faces.size()));
+  for (std::size_t i = 0; i < character.faces.size(); ++i)
+    if (character.faces[i] < 0 || character.faces[i] >= skin.vertex_count)
+      throw error_at("character", fmt::format("face {} corner {}: vertex {} is not in [0, {})",
+                                              i / 3, i % 3, character.faces[i], skin.vertex_count));
+}
+
+}  // namespace
+
+struct Renderer::State {
+  Surface& surface;
+  RendererOptions options;
+
+  // Set by set_character; the GPU side is (re)built at the next frame.
+  Character character;
+  Look look;
+  bool have_character = false;
+  bool character_uploaded = false;
+  PackedSkin packed;
+  std::vector<float> rest_normals;  // #V by 3
+  std::vector<float> blended;       // CPU path: #V by 3 positions then #V by 3 normals
+  std::size_t upload_bytes = 0;
+
+  bool gl_ready = false;
+  GlProgram character_program, background_program, floor_program, darken_program;
+  GlVertexArray character_vao, empty_vao;
+  GlBuffer rest_buffer, normal_buffer, slot_buffer, index_buffer, dynamic_buffer;
+  GlTexture transform_texture;
+  GLint max_texture_size = 0;
+  int samples = 0;
+
+  GlFramebuffer msaa_framebuffer;
+  GlRenderbuffer msaa_colour, msaa_depth;
+  FrameTarget target;
+  Framing framing;
+  float framed_aspect = 0.0f;
+
+  State(Surface& s, const RendererOptions& o) : surface(s), options(o) {}
+
+  void init_gl();
+  void upload_character();
+  void ensure_framebuffer(const FrameTarget& t);
+  void upload_transforms(std::span<const float> transforms);
+  void upload_cpu_blend(std::span<const float> transforms);
+  void draw_frame();
+  void draw_character(bool shadow);
+};
+
+void Renderer::State::init_gl() {
+  const auto* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+  const GlesVersion v = parse_gles_version(version);
+  if (v.major < 3)
+    throw error_at(kWhere, fmt::format("OpenGL ES 3.0 is needed, the context offers '{}'",
+                                       version != nullptr ? version : "no GL_VERSION"));
+  glGetIntegerv(GL_MAX_TEXTURE_SIZE, &max_texture_size);
+  GLint max_samples = 0;
+  glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
+  samples = std::min(options.samples, static_cast<int>(max_samples));
+  if (samples <= 1) samples = 0;
+  background_program = link(shaders::background_vertex(), shaders::background_fragment(),
+                            "background");
+  floor_program = link(shaders::floor_vertex(), shaders::floor_fragment(), "floor");
+  darken_program = link(shaders::background_vertex(), shaders::darken_fragment(), "shadow");
+  empty_vao = make_vertex_array();
+  gl_ready = true;
+  log::debug("renderer: {} on {}, {}x multisampling", version,
+             reinterpret_cast<const char*>(glGetString(GL_RENDERER)), samples);
+}
+
+void Renderer::State::upload_character() {
+  const deform::BlendSkin& skin = character.skin;
+  const bool gpu = options.blend == BlendPath::gpu;
+  if (gpu && skin.transform_count > max_texture_size)
+    throw error_at(kWhere, fmt::format("T = {} transforms exceed the GPU's texture height {}",
+                                       skin.transform_count, max_texture_size));
+  const int groups = gpu ? packed.groups : 0;
+  GLint max_attributes = 0;
+  glGetIntegerv(GL_MAX_VERTEX_ATTRIBS, &max_attributes);
+  if (2 + groups > max_attributes)
+    throw error_at(kWhere, fmt::format("K = {} slots need {} vertex attributes, the GPU has {}",
+                                       skin.slots, 2 + groups, max_attributes));
+  character_program = link(shaders::character_vertex(groups), shaders::character_fragment(),
+                           "character");
+
+  const auto V = static_cast<std::size_t>(skin.vertex_count);
+  character_vao = make_vertex_array();
+  glBindVertexArray(character_vao.get());
+  index_buffer = make_buffer();
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer.get());
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(character.faces.size() * sizeof(std::int32_t)),
+               character.faces.data(), GL_STATIC_DRAW);
+  if (gpu) {
+    rest_buffer = make_buffer();
+    glBindBuffer(GL_ARRAY_BUFFER, rest_buffer.get());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 3 * sizeof(float)),
+                 skin.rest.data(), GL_STATIC_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    normal_buffer = make_buffer();
+    glBindBuffer(GL_ARRAY_BUFFER, normal_buffer.get());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 3 * sizeof(float)),
+                 rest_normals.data(), GL_STATIC_DRAW);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    slot_buffer = make_buffer();
+    glBindBuffer(GL_ARRAY_BUFFER, slot_buffer.get());
+    glBufferData(GL_ARRAY_BUFFER,
+                 static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
+                 packed.words.data(), GL_STATIC_DRAW);
+    const auto stride = static_cast<GLsizei>(groups * 4 * sizeof(std::uint32_t));
+    for (int g = 0; g < groups; ++g) {
+      glEnableVertexAttribArray(static_cast<GLuint>(2 + g));
+      glVertexAttribIPointer(static_cast<GLuint>(2 + g), 4, GL_UNSIGNED_INT, stride,
+                             reinterpret_cast<const void*>(g * 4 * sizeof(std::uint32_t)));
+    }
+    transform_texture = make_texture();
+    glBindTexture(GL_TEXTURE_2D, transform_texture.get());
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 3, skin.transform_count);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  } else {
+    blended.assign(V * 6, 0.0f);
+    dynamic_buffer = make_buffer();
+    glBindBuffer(GL_ARRAY_BUFFER, dynamic_buffer.get());
+    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(blended.size() * sizeof(float)),
+                 nullptr, GL_STREAM_DRAW);
+    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
+                          reinterpret_cast<const void*>(V * 3 * sizeof(float)));
+  }
+  glEnableVertexAttribArray(0);
+  glEnableVertexAttribArray(1);
+  glBindVertexArray(0);
+  character_uploaded = true;
+  framed_aspect = 0.0f;
+}
+
+void Renderer::State::ensure_framebuffer(const FrameTarget& t) {
+  const bool resized = t.width != target.width || t.height != target.height;
+  target = t;
+  if (msaa_framebuffer && !resized) return;
+  msaa_colour = make_renderbuffer();
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa_colour.get());
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_RGBA8, t.width, t.height);
+  msaa_depth = make_renderbuffer();
+  glBindRenderbuffer(GL_RENDERBUFFER, msaa_depth.get());
+  glRenderbufferStorageMultisample(GL_RENDERBUFFER, samples, GL_DEPTH_COMPONENT24, t.width,
+                                   t.height);
+  msaa_framebuffer = make_framebuffer();
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa_framebuffer.get());
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                            msaa_colour.get());
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                            msaa_depth.get());
+  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+    throw error_at(kWhere, fmt::format("cannot make a {}x{} framebuffer with {} samples",
+                                       t.width, t.height, samples));
+}
+
+void Renderer::State::upload_transforms(std::span<const float> transforms) {
+  glBindTexture(GL_TEXTURE_2D, transform_texture.get());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, 3, character.skin.transform_count, GL_RGBA, GL_FLOAT,
+                  transforms.data());
+  upload_bytes = transforms.size_bytes();
+}
+
+void Renderer::State::upload_cpu_blend(std::span<const float> transforms) {
+  const auto V = static_cast<std::size_t>(character.skin.vertex_count);
+  const std::span<float> positions(blended.data(), V * 3);
+  const std::span<float> normals(blended.data() + V * 3, V * 3);
+  deform::blend_vertices(character.skin, transforms, positions);
+  vertex_normals(positions, character.faces, normals);
+  glBindBuffer(GL_ARRAY_BUFFER, dynamic_buffer.get());
+  glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(blended.size() * sizeof(float)),
+                  blended.data());
+  upload_bytes = blended.size() * sizeof(float);
+}
+
+void Renderer::State::draw_character(bool shadow) {
+  const GLuint p = character_program.get();
+  glUseProgram(p);
+  set(p, "u_shadow", shadow ? 1 : 0);
+  set(p, "u_model", framing.model);
+  set(p, "u_view_projection", Eigen::Matrix4f(framing.projection * framing.view));
+  set(p, "u_light", Eigen::Vector3f(Eigen::Vector3f(0.22f, -1.0f, -0.30f).normalized()));
+  set(p, "u_height", framing.extent.y());
+  set(p, "u_colour", Eigen::Vector3f(look.colour.cwiseMax(0.0f).cwiseMin(1.0f)));
+  set(p, "u_eye", framing.eye);
+  if (options.blend == BlendPath::gpu) {
+    glActiveTexture(GL_TEXTURE0);
+    glBindTexture(GL_TEXTURE_2D, transform_texture.get());
+    set(p, "u_transforms", 0);
+  }
+  glBindVertexArray(character_vao.get());
+  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(character.faces.size()), GL_UNSIGNED_INT,
+                 nullptr);
+}
+
+void Renderer::State::draw_frame() {
+  glBindFramebuffer(GL_FRAMEBUFFER, msaa_framebuffer.get());
+  glViewport(0, 0, target.width, target.height);
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_CULL_FACE);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  glDepthMask(GL_TRUE);
+  glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glBindVertexArray(empty_vao.get());
+
+  // Background, then the floor blended over it (rgb only: alpha holds the shadow next).
+  glUseProgram(background_program.get());
+  set(background_program.get(), "u_top", look.background_top);
+  set(background_program.get(), "u_bottom", look.background_bottom);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glEnable(GL_BLEND);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glUseProgram(floor_program.get());
+  set(floor_program.get(), "u_view_projection", Eigen::Matrix4f(framing.projection * framing.view));
+  set(floor_program.get(), "u_size", 8.0f * framing.extent.y());
+  set(floor_program.get(), "u_floor", look.floor);
+  set(floor_program.get(), "u_height", framing.extent.y());
+  glUniform2f(glGetUniformLocation(floor_program.get(), "u_footprint"), framing.extent.x(),
+              framing.extent.z());
+  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+
+  // The shadow: the body flattened onto the floor, its darkness kept in alpha with MAX blending
+  // so overlapping triangles do not darken twice; then one pass multiplies the floor by it.
+  glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
+  glBlendEquation(GL_MAX);
+  draw_character(true);
+  glBlendEquation(GL_FUNC_ADD);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
+  glBlendFunc(GL_ZERO, GL_ONE_MINUS_DST_ALPHA);
+  glBindVertexArray(empty_vao.get());
+  glUseProgram(darken_program.get());
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  glDisable(GL_BLEND);
+
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LESS);
+  draw_character(false);
+  glBindVertexArray(0);
+
+  // Resolve into the surface's target.
+  glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_framebuffer.get());
+  glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
+  glBlitFramebuffer(0, 0, target.width, target.height, 0, 0, target.width, target.height,
+                    GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
+}
+
+Renderer::Renderer(Surface& surface, const RendererOptions& options)
+    : state_(std::make_unique<State>(surface, options)) {}
+
+Renderer::~Renderer() {
+  // The GL objects die with the state; their context must be current for that.
+  try {
+    state_->surface.begin_frame();
+  } catch (const Error& e) {
+    log::debug("renderer: releasing GL objects without a current context: {}", e.what());
+  }
+}
+
+void Renderer::set_character(const Character& character, const Look& look) {
+  validate(character);
+  PackedSkin packed;
+  if (state_->options.blend == BlendPath::gpu) packed = pack_skin(character.skin);
+  std::vector<float> normals(character.skin.rest.size());
+  vertex_normals(character.skin.rest, character.faces, normals);
+  upright_model(character.skin.rest, look.orientation);  // checks the orientation now
+  state_->character = character;
+  state_->look = look;
+  state_->packed = std::move(packed);
+  state_->rest_normals = std::move(normals);
+  state_->have_character = true;
+  state_->character_uploaded = false;
+}
+
+bool Renderer::render(std::span<const float> transforms) {
+  State& s = *state_;
+  if (!s.have_character) throw error_at(kWhere, "render() before set_character()");
+  const auto expected = static_cast<std::size_t>(s.character.skin.transform_count) *
+                        deform::kTransformFloats;
+  if (transforms.size() != expected)
+    throw error_at(kWhere, fmt::format("{} transform floats given, expected T x 12 = {}",
+                                       transforms.size(), expected));
+  const std::optional<FrameTarget> target = s.surface.begin_frame();
+  if (!target) return false;
+  if (!s.gl_ready) s.init_gl();
+  if (!s.character_uploaded) s.upload_character();
+  s.ensure_framebuffer(*target);
+  const float aspect = static_cast<float>(target->width) / static_cast<float>(target->height);
+  if (aspect != s.framed_aspect) {
+    FramingOptions framing;
+    framing.margin = s.look.margin;
+    framing.zoom = s.look.zoom;
+    s.framing = frame_character(s.character.skin.rest, s.look.orientation, aspect, framing);
+    s.framed_aspect = aspect;
+  }
+  if (s.options.blend == BlendPath::gpu)
+    s.upload_transforms(transforms);
+  else
+    s.upload_cpu_blend(transforms);
+  s.draw_frame();
+  s.surface.present();
+  return true;
+}
+
+FrameTarget Renderer::last_target() const { return state_->target; }
+BlendPath Renderer::blend_path() const { return state_->options.blend; }
+std::size_t Renderer::last_upload_bytes() const { return state_->upload_bytes; }
+
+}  // namespace mimic::render

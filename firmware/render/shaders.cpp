@@ -1,0 +1,209 @@
+#include "firmware/render/shaders.hpp"
+
+#include <fmt/format.h>
+
+namespace mimic::render::shaders {
+namespace {
+
+constexpr const char* kHeader = R"(#version 300 es
+precision highp float;
+precision highp int;
+)";
+
+}  // namespace
+
+namespace {
+
+// GLSL ES 3.00 has no attribute arrays: one uvec4 input per group, and a call per group.
+std::string slot_inputs(int groups) {
+  std::string out;
+  for (int g = 0; g < groups; ++g)
+    out += fmt::format("layout(location = {}) in uvec4 a_slots{};\n", 2 + g, g);
+  return out;
+}
+std::string slot_calls(int groups) {
+  std::string out;
+  for (int g = 0; g < groups; ++g)
+    out += fmt::format("  accumulate(a_slots{}, r0, r1, r2, total);\n", g);
+  return out;
+}
+
+}  // namespace
+
+std::string character_vertex(int blend_groups) {
+  // Transforms: an RGBA32F texture 3 wide and T high; texel (r, t) is row r of transform t's
+  // 3x4 [A | t] (deform/blend.hpp), so the frame's upload is the transforms array as it is.
+  // Normals: the blended linear part L applied through its cofactor matrix (det(L) L^-T, whose
+  // rows are cross products of L's rows), which stays right under non-uniform scale and shear.
+  std::string blend_code;
+  if (blend_groups > 0) {
+    blend_code = slot_inputs(blend_groups) + R"(
+uniform highp sampler2D u_transforms;
+
+void accumulate(uvec4 slots, inout vec4 r0, inout vec4 r1, inout vec4 r2, inout float total) {
+  for (int k = 0; k < 4; ++k) {
+    uint word = slots[k];
+    float w = float(word & 0xffffu) * (1.0 / 65535.0);
+    if (w > 0.0) {
+      int t = int(word >> 16);
+      r0 += w * texelFetch(u_transforms, ivec2(0, t), 0);
+      r1 += w * texelFetch(u_transforms, ivec2(1, t), 0);
+      r2 += w * texelFetch(u_transforms, ivec2(2, t), 0);
+      total += w;
+    }
+  }
+}
+
+void blend(inout vec3 p, inout vec3 n) {
+  vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
+  float total = 0.0;
+)" + slot_calls(blend_groups) + R"(
+  // The weights were quantized to 16 bits: renormalize so they sum to 1 again.
+  float s = total > 0.0 ? 1.0 / total : 0.0;
+  r0 *= s; r1 *= s; r2 *= s;
+  vec4 q = vec4(p, 1.0);
+  p = vec3(dot(r0, q), dot(r1, q), dot(r2, q));
+  n = vec3(dot(cross(r1.xyz, r2.xyz), n), dot(cross(r2.xyz, r0.xyz), n),
+           dot(cross(r0.xyz, r1.xyz), n));
+}
+)";
+  } else {
+    blend_code = "void blend(inout vec3 p, inout vec3 n) {}\n";
+  }
+  return std::string(kHeader) + R"(
+layout(location = 0) in vec3 a_position;  // rest (GPU blend) or blended (CPU path), model space
+layout(location = 1) in vec3 a_normal;
+uniform mat4 u_model;            // model -> world (upright, on the floor)
+uniform mat4 u_view_projection;  // world -> clip
+uniform bool u_shadow;           // flatten onto the floor along u_light (the shadow pass)
+uniform vec3 u_light;            // direction the shadow light travels, world, y < 0
+uniform float u_height;          // character height, world units
+out vec3 v_world;
+out vec3 v_normal;
+out float v_lift;                // height above the floor / character height (shadow pass)
+)" + blend_code + R"(
+void main() {
+  vec3 p = a_position;
+  vec3 n = a_normal;
+  blend(p, n);
+  vec4 world = u_model * vec4(p, 1.0);
+  v_lift = 0.0;
+  if (u_shadow) {
+    v_lift = max(world.y, 0.0) / u_height;
+    world.xyz -= (world.y / u_light.y) * u_light;
+    world.y = 0.0;
+  }
+  v_world = world.xyz;
+  v_normal = mat3(u_model) * n;
+  gl_Position = u_view_projection * world;
+}
+)";
+}
+
+std::string character_fragment() {
+  // Soft studio lighting in linear light: a warm key from the upper left, a cool wrap-around
+  // fill, a sky/ground hemisphere, a faint specular and a rim that separates the figure from the
+  // background; darker near the floor, as ambient occlusion would.
+  return std::string(kHeader) + R"(
+in vec3 v_world;
+in vec3 v_normal;
+in float v_lift;
+uniform bool u_shadow;
+uniform vec3 u_colour;  // linear albedo
+uniform vec3 u_eye;
+uniform float u_height;
+out vec4 o_colour;
+
+void main() {
+  if (u_shadow) {
+    // Into the alpha channel only (colour writes masked): darkest where the body is low.
+    o_colour = vec4(0.0, 0.0, 0.0, 0.42 * exp(-4.0 * v_lift));
+    return;
+  }
+  vec3 n = normalize(v_normal);
+  if (!gl_FrontFacing) n = -n;
+  vec3 v = normalize(u_eye - v_world);
+  vec3 key = normalize(vec3(-0.5, 0.8, 0.55));
+  vec3 fill = normalize(vec3(0.7, 0.25, 0.5));
+  vec3 sky = vec3(0.58, 0.62, 0.70), ground = vec3(0.34, 0.31, 0.29);
+  vec3 ambient = mix(ground, sky, 0.5 + 0.5 * n.y);
+  float diffuse = max(dot(n, key), 0.0);
+  float wrap = max((dot(n, fill) + 0.35) / 1.35, 0.0);
+  float spec = pow(max(dot(n, normalize(key + v)), 0.0), 48.0) * 0.10;
+  float rim = pow(1.0 - max(dot(n, v), 0.0), 3.0) * 0.22;
+  float occlusion = mix(0.72, 1.0, smoothstep(0.0, 0.12 * u_height, v_world.y));
+  vec3 light = 0.55 * ambient + 0.80 * diffuse * vec3(1.0, 0.96, 0.90) +
+               0.22 * wrap * vec3(0.80, 0.86, 1.0);
+  vec3 c = u_colour * light * occlusion + spec + rim * vec3(0.80, 0.86, 0.95);
+  o_colour = vec4(pow(clamp(c, 0.0, 1.0), vec3(1.0 / 2.2)), 1.0);
+}
+)";
+}
+
+std::string background_vertex() {
+  return std::string(kHeader) + R"(
+out vec2 v_uv;
+void main() {
+  vec2 p = vec2(gl_VertexID == 1 ? 3.0 : -1.0, gl_VertexID == 2 ? 3.0 : -1.0);
+  v_uv = 0.5 * p + 0.5;
+  gl_Position = vec4(p, 0.0, 1.0);
+}
+)";
+}
+
+std::string background_fragment() {
+  // A vertical gradient, lighter towards the floor, with a faint vignette.
+  return std::string(kHeader) + R"(
+in vec2 v_uv;
+uniform vec3 u_top;
+uniform vec3 u_bottom;
+out vec4 o_colour;
+void main() {
+  vec3 c = mix(u_bottom, u_top, smoothstep(0.0, 1.0, v_uv.y));
+  vec2 d = v_uv - 0.5;
+  c *= 1.0 - 0.18 * dot(d, d);
+  o_colour = vec4(c, 0.0);
+}
+)";
+}
+
+std::string floor_vertex() {
+  return std::string(kHeader) + R"(
+uniform mat4 u_view_projection;
+uniform float u_size;  // half side of the floor square, world units
+out vec2 v_floor;      // world x, z
+void main() {
+  vec2 corner = vec2((gl_VertexID & 1) == 1 ? 1.0 : -1.0, (gl_VertexID & 2) == 2 ? 1.0 : -1.0);
+  v_floor = corner * u_size;
+  gl_Position = u_view_projection * vec4(v_floor.x, 0.0, v_floor.y, 1.0);
+}
+)";
+}
+
+std::string floor_fragment() {
+  // The floor fades into the background with distance; under the character a soft elliptical
+  // contact shade (the projected shadow adds the pose's own shape on top).
+  return std::string(kHeader) + R"(
+in vec2 v_floor;
+uniform vec3 u_floor;
+uniform vec2 u_footprint;  // half extents of the character on the floor, x and z
+uniform float u_height;
+out vec4 o_colour;
+void main() {
+  float r = length(v_floor) / u_height;
+  float fade = 1.0 - smoothstep(0.6, 2.2, r);
+  vec2 e = v_floor / max(u_footprint * 1.25, vec2(1e-6));
+  float contact = 0.30 * exp(-1.6 * dot(e, e));
+  o_colour = vec4(u_floor * (1.0 - contact), fade);
+}
+)";
+}
+
+std::string darken_fragment() {
+  return std::string(kHeader) + R"(
+out vec4 o_colour;
+void main() { o_colour = vec4(0.0); }
+)";
+}
+
+}  // namespace mimic::render::shaders

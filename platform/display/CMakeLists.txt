@@ -1,0 +1,5 @@
+# Display platforms behind render::Surface: EGL surfaceless offscreen (tests, tools, the demo)
+# and EGL on GBM/KMS (the board).
+mimic_add_library(mimic_display
+  SOURCES egl_context.cpp offscreen_surface.cpp
+  DEPS mimic_render mimic_core PkgConfig::EGL PkgConfig::GLES fmt::fmt)

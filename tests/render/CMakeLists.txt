@@ -1,0 +1,14 @@
+# Render tests: golden images under Mesa (llvmpipe), GPU blend vs CPU reconstruction, errors.
+# Mesa's llvmpipe keeps some allocations for the life of the process; LeakSanitizer would report
+# them as leaks of ours, so leak checks are off for these tests (ASan's other checks stay on).
+add_library(mimic_render_test_support STATIC render_support.cpp)
+target_include_directories(mimic_render_test_support PUBLIC ${PROJECT_SOURCE_DIR})
+target_compile_definitions(mimic_render_test_support PRIVATE
+  MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}"
+  MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+target_link_libraries(mimic_render_test_support PUBLIC mimic_render mimic_geometry PRIVATE mimic_warnings)
+
+mimic_add_test(render_test
+  SOURCES renderer_test.cpp render_errors_test.cpp render_units_test.cpp
+  DEPS mimic_render_test_support mimic_display)
