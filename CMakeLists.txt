@@ -22,6 +22,7 @@ include(MimicDependencies)
 
 add_subdirectory(firmware)
 add_subdirectory(platform)
+include(MimicSamples)
 if(MIMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -7,3 +7,7 @@ set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "Kinect-driven mesh animation kiosk firmwa
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 include(CPack)
+
+# udev rules for the Kinect and the GPIO chips (systemd/udev); the units come with mimicd.
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/udev/70-mimic.rules
+        DESTINATION lib/udev/rules.d COMPONENT appliance)

@@ -1,0 +1,23 @@
+# The `samples` target (part of ALL): the sample characters in ${CMAKE_BINARY_DIR}/samples/meshes,
+# fetched from Debian's libcgal-demo by toolchains/fetch-samples, plus armadillo-fine.off (one Loop
+# subdivision step of armadillo.off, about 104k vertices) made by `mimic mesh subdivide` for scale
+# tests and benchmarks.
+set(MIMIC_SAMPLES_OUT ${CMAKE_BINARY_DIR}/samples)
+add_custom_command(
+  OUTPUT ${MIMIC_SAMPLES_OUT}/meshes/.fetched
+  COMMAND ${PROJECT_SOURCE_DIR}/toolchains/fetch-samples ${MIMIC_SAMPLES_OUT} ${CMAKE_BINARY_DIR}/_downloads
+  DEPENDS ${PROJECT_SOURCE_DIR}/toolchains/fetch-samples
+  COMMENT "Fetching the sample meshes (libcgal-demo)"
+  VERBATIM)
+set(samples_outputs ${MIMIC_SAMPLES_OUT}/meshes/.fetched)
+if(TARGET mimic)
+  add_custom_command(
+    OUTPUT ${MIMIC_SAMPLES_OUT}/meshes/armadillo-fine.off
+    COMMAND mimic mesh subdivide ${MIMIC_SAMPLES_OUT}/meshes/armadillo.off
+            -o ${MIMIC_SAMPLES_OUT}/meshes/armadillo-fine.off
+    DEPENDS ${MIMIC_SAMPLES_OUT}/meshes/.fetched
+    COMMENT "Subdividing armadillo.off into armadillo-fine.off"
+    VERBATIM)
+  list(APPEND samples_outputs ${MIMIC_SAMPLES_OUT}/meshes/armadillo-fine.off)
+endif()
+add_custom_target(samples ALL DEPENDS ${samples_outputs})
