@@ -37,10 +37,8 @@ using BakeProgress = std::function<void(const std::string& phase)>;
 ReducedSpace build_reduced_space(const geometry::TriMesh& mesh, const ReducedSpaceOptions& options,
                                  BakeReport* report = nullptr, const BakeProgress& progress = {});
 
-// The cache content of a bake: the standard sections (cache.hpp) plus the solvers' sections.
-CacheWriter cache_sections(const geometry::TriMesh& mesh, const ReducedSpace& space);
-
-// The whole bake: builds the space, the sections, and writes `cache_path` atomically.
+// The whole bake: builds the space, the standard sections (cache.hpp) and the solvers' sections
+// (solver_data.hpp), and writes `cache_path` atomically.
 //   source_hash  source_hash(mesh file, params) recorded in the header (stale-cache check)
 BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& options,
                 std::uint64_t source_hash, const std::filesystem::path& cache_path,

@@ -1,5 +1,7 @@
 #include "firmware/deform/blend.hpp"
 
+#include <cstring>
+
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
@@ -15,24 +17,34 @@ namespace {
 #define MIMIC_BLEND_CLONES
 #endif
 
-// x_v = (sum_k w_k A_k) [rest_v; 1]: blend the K 3x4 transforms first (12 lanes, vectorized by
-// the compiler), then apply the blended transform once.
+// GCC/Clang vector types: AVX (8 lanes) on x86-64-v3, two SSE or NEON registers elsewhere.
+typedef float Lanes8 __attribute__((vector_size(32)));
+typedef float Lanes4 __attribute__((vector_size(16)));
+
+// x_v = (sum_k w_k A_k) [rest_v; 1]: blend the K 3x4 transforms first (rows 0-1 in 8 lanes, row 2
+// in 4), then apply the blended transform once. Memory-bound at large #V: 108 bytes a vertex.
 MIMIC_BLEND_CLONES
 void blend_kernel(int vertex_count, int slots, const float* __restrict rest,
                   const std::uint16_t* __restrict index, const float* __restrict weight,
                   const float* __restrict transforms, float* __restrict out) {
   for (int v = 0; v < vertex_count; ++v) {
-    float a[kTransformFloats] = {};
+    Lanes8 a01 = {};
+    Lanes4 a2 = {};
     const std::uint16_t* idx = index + static_cast<std::ptrdiff_t>(v) * slots;
     const float* w = weight + static_cast<std::ptrdiff_t>(v) * slots;
     for (int k = 0; k < slots; ++k) {
       const float* t = transforms + static_cast<std::ptrdiff_t>(idx[k]) * kTransformFloats;
-      const float wk = w[k];
-      for (int j = 0; j < kTransformFloats; ++j) a[j] += wk * t[j];
+      Lanes8 r01;
+      Lanes4 r2;
+      std::memcpy(&r01, t, sizeof r01);  // unaligned loads
+      std::memcpy(&r2, t + 8, sizeof r2);
+      a01 += w[k] * r01;
+      a2 += w[k] * r2;
     }
     const float x = rest[3 * v], y = rest[3 * v + 1], z = rest[3 * v + 2];
-    for (int r = 0; r < 3; ++r)
-      out[3 * v + r] = a[4 * r] * x + a[4 * r + 1] * y + a[4 * r + 2] * z + a[4 * r + 3];
+    out[3 * v + 0] = a01[0] * x + a01[1] * y + a01[2] * z + a01[3];
+    out[3 * v + 1] = a01[4] * x + a01[5] * y + a01[6] * z + a01[7];
+    out[3 * v + 2] = a2[0] * x + a2[1] * y + a2[2] * z + a2[3];
   }
 }
 

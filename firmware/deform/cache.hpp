@@ -28,6 +28,8 @@
 #include <vector>
 
 #include "firmware/deform/blend.hpp"
+#include "firmware/deform/reduced_space.hpp"
+#include "firmware/geometry/mesh.hpp"
 
 namespace mimic::deform {
 
@@ -89,6 +91,9 @@ class CacheWriter {
                  std::int64_t rows, std::int64_t cols);
   std::vector<Pending> sections_;
 };
+
+// The standard sections (listed at the top of this file) of a baked reduced space.
+CacheWriter standard_sections(const geometry::TriMesh& mesh, const ReducedSpace& space);
 
 struct CacheOpenOptions {
   // When given, the cache is refused as stale unless its source hash matches this mesh file.

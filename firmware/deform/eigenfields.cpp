@@ -42,17 +42,12 @@ class ShiftInvertLdlt {
 
 void fix_signs(Eigen::MatrixXd& E) {
   for (Eigen::Index c = 0; c < E.cols(); ++c) {
-    Eigen::Index best = 0;
-    double magnitude = -1.0;
-    for (Eigen::Index r = 0; r < E.rows(); ++r) {
-      // Within round-off of the largest, the lowest index wins, so the choice is stable.
-      const double a = std::abs(E(r, c));
-      if (a > magnitude * (1.0 + 1e-9)) {
-        magnitude = a;
-        best = r;
-      }
-    }
-    if (E(best, c) < 0.0) E.col(c) = -E.col(c);
+    // The first entry within round-off of the largest magnitude decides: a symmetric shape has
+    // mirrored entries of equal magnitude, and the lowest index is a stable choice among them.
+    const double top = E.col(c).cwiseAbs().maxCoeff();
+    Eigen::Index r = 0;
+    while (std::abs(E(r, c)) < top * (1.0 - 1e-8)) ++r;
+    if (E(r, c) < 0.0) E.col(c) = -E.col(c);
   }
 }
 
@@ -70,7 +65,7 @@ Eigenfields eigenfields(const Eigen::SparseMatrix<double>& L, const Eigen::Spars
   const double sigma = -1e-2 / area;
   ShiftInvertLdlt op(A, M);
   Spectra::SparseSymMatProd<double> bop(M);
-  const int ncv = static_cast<int>(std::min<Eigen::Index>(n, std::max(2 * wanted + 1, 20)));
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(n, std::max(2 * wanted + 1, 40)));
   Spectra::SymGEigsShiftSolver<ShiftInvertLdlt, Spectra::SparseSymMatProd<double>,
                                Spectra::GEigsMode::ShiftInvert>
       solver(op, bop, wanted, ncv, sigma);
