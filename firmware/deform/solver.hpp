@@ -20,13 +20,16 @@ struct Handle {
 
 struct SolverOptions {
   int iterations = 8;          // local/global iterations a frame (Eq. 9)
-  double handle_weight = 0.3;  // w in |L W R - sigma|^2 + w^2 |Phi W R - C|^2, bbox-relative
+  // w in E(R)/E0 + w^2 |Phi W R - C|^2 / d^2 (E0 the rest-normalized energy, d the bbox
+  // diagonal): large, so the handles are nearly hard constraints (residual well under 0.5 % of d).
+  double handle_weight = 30.0;
 };
 
 class Solver {
  public:
   virtual ~Solver() = default;
-  // Sets the handles and factorizes U^T U for them. Targets start at the handles' rest centroids.
+  // Sets the handles and factorizes U^T U for them (required before the first solve; an empty set
+  // is allowed and keeps the rest pose). Also resets the warm start.
   virtual void set_handles(std::span<const Handle> handles) = 0;
   // targets: m by 3 handle-centroid targets in model coordinates (m = handle count).
   // transforms: T by 12 output (BlendSkin layout); also the warm start of the next frame.

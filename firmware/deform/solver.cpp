@@ -1,0 +1,193 @@
+// The reduced solvers behind solver.hpp. Both are one engine over the quadratic of
+// solver_data.hpp; they differ in the precomputed matrices (A0, K, G) read from the cache:
+//   "paper"  Eq. 8-9: Laplacian least squares, Laplacian coordinates rotated by W_delta R_delta;
+//   "arap"   the ARAP energy in the same reduced space, rotations on geodesic clusters (FAST).
+//
+// Per handle set (set_handles): A = A0 + h U U^T, U = (Phi W)^T (4T by m), factored once
+// (Cholesky); then everything a frame needs is folded into small dense matrices:
+//   R = M1 r + M2 C + m0     (4T by 3: M1 = A^-1 K, M2 = A^-1 h U)
+//   S = P r + Q C + p0       (3k by 3: P = G^T M1, Q = G^T M2), S's block j is rotation j's
+//                            covariance, so an iteration (local step) costs O(k^2), independent
+//                            of #V and of T, and R is formed once at the end of the frame.
+#include "firmware/deform/solver.hpp"
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+
+#include "firmware/core/error.hpp"
+#include "firmware/deform/cache.hpp"
+#include "firmware/deform/solver_data.hpp"
+#include "firmware/deform/solver_rotation.hpp"
+
+namespace mimic::deform {
+
+namespace {
+
+using ConstRowMap = Eigen::Map<const RowMatrixXd>;
+
+class ReducedSolver final : public Solver {
+ public:
+  ReducedSolver(std::string name, const CharacterCache& cache, const SolverOptions& options)
+      : name_(std::move(name)),
+        options_(options),
+        skin_(cache.skin()),
+        transforms_(cache.transform_count()),
+        A0_(map(cache, "A0", 4 * transforms_, 4 * transforms_)),
+        K_(map(cache, "K", 4 * transforms_, -1)),
+        G_(map(cache, "G", 4 * transforms_, K_.cols())) {
+    if (K_.cols() % 3 != 0 || K_.cols() == 0) {
+      throw error_at(cache.path().string(), "section " + solver_section(name_, "K") + " has " +
+                                                std::to_string(K_.cols()) +
+                                                " columns, expected a positive multiple of 3");
+    }
+    if (options_.iterations < 1) {
+      throw error_at("solver iterations", "expected >= 1, got " +
+                                              std::to_string(options_.iterations));
+    }
+    const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> rest(
+        skin_.rest.data(), skin_.vertex_count, 3);
+    const double diagonal =
+        (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).cast<double>().norm();
+    handle_scale_ = options_.handle_weight * options_.handle_weight /
+                    std::max(diagonal * diagonal, 1e-300);
+  }
+
+  void set_handles(std::span<const Handle> handles) override {
+    const Eigen::Index n4 = A0_.rows();
+    const Eigen::Index m = static_cast<Eigen::Index>(handles.size());
+    const Eigen::MatrixXd U = handle_rows(handles);
+    Eigen::MatrixXd A = A0_;
+    A.noalias() += handle_scale_ * U * U.transpose();
+    // A0 is singular along a common translation of all transforms (W's rows sum to one); the
+    // handles fix it, and a tiny pull towards the identity keeps an empty handle set solvable
+    // without moving the rest solution.
+    const double ridge = 1e-9 * A0_.trace() / static_cast<double>(n4);
+    A.diagonal().array() += ridge;
+    const Eigen::LLT<Eigen::MatrixXd> llt(A);
+    if (llt.info() != Eigen::Success) {
+      throw error_at("solver " + name_, "the reduced system could not be factorized");
+    }
+    Eigen::MatrixXd identity = Eigen::MatrixXd::Zero(n4, 3);
+    for (Eigen::Index t = 0; t < n4 / 4; ++t) {
+      for (int c = 0; c < 3; ++c) identity(4 * t + c, c) = ridge;
+    }
+    M1_ = llt.solve(Eigen::MatrixXd(K_));
+    M2_ = llt.solve(handle_scale_ * U);
+    m0_ = llt.solve(identity);
+    P_.noalias() = G_.transpose() * M1_;
+    Q_.noalias() = G_.transpose() * M2_;
+    p0_.noalias() = G_.transpose() * m0_;
+    handle_count_ = m;
+    reset();
+  }
+
+  void solve(const Eigen::Matrix<double, Eigen::Dynamic, 3>& targets,
+             std::span<float> transforms) override {
+    if (handle_count_ < 0) throw error_at("solver " + name_, "solve() before set_handles()");
+    if (targets.rows() != handle_count_) {
+      throw error_at("solver " + name_, "got " + std::to_string(targets.rows()) +
+                                            " targets for " + std::to_string(handle_count_) +
+                                            " handles");
+    }
+    if (transforms.size() != static_cast<std::size_t>(transforms_) * kTransformFloats) {
+      throw error_at("solver " + name_, "transforms has " + std::to_string(transforms.size()) +
+                                            " floats, expected " +
+                                            std::to_string(transforms_ * kTransformFloats));
+    }
+    const Eigen::Matrix<double, Eigen::Dynamic, 3> offset_S = Q_ * targets + p0_;
+    for (int it = 0; it < options_.iterations; ++it) {
+      S_.noalias() = P_ * r_;
+      S_ += offset_S;
+      local_step();
+    }
+    R_.noalias() = M1_ * r_;
+    R_.noalias() += M2_ * targets;
+    R_ += m0_;
+    for (int t = 0; t < transforms_; ++t) {
+      for (int c = 0; c < 3; ++c) {
+        for (int a = 0; a < 4; ++a) {
+          transforms[static_cast<std::size_t>(t * kTransformFloats + c * 4 + a)] =
+              static_cast<float>(R_(4 * t + a, c));
+        }
+      }
+    }
+  }
+
+  void reset() override {
+    const Eigen::Index k = K_.cols() / 3;
+    rotations_.assign(static_cast<std::size_t>(k), Eigen::Quaterniond::Identity());
+    r_.setZero(3 * k, 3);
+    for (Eigen::Index j = 0; j < k; ++j) r_.block<3, 3>(3 * j, 0).setIdentity();
+  }
+
+ private:
+  ConstRowMap map(const CharacterCache& cache, const char* part, Eigen::Index rows,
+                  Eigen::Index cols) {
+    const std::string section = solver_section(name_, part);
+    const std::span<const double> data = cache.section_f64(section, rows, cols);
+    const Eigen::Index c = cols >= 0 ? cols : cache.section(section).cols;
+    return ConstRowMap(data.data(), rows, c);
+  }
+
+  // U = (Phi W)^T: column h averages the W rows of handle h's vertices (from the skin).
+  Eigen::MatrixXd handle_rows(std::span<const Handle> handles) const {
+    Eigen::MatrixXd U = Eigen::MatrixXd::Zero(A0_.rows(), static_cast<Eigen::Index>(handles.size()));
+    for (std::size_t h = 0; h < handles.size(); ++h) {
+      const std::vector<int>& vs = handles[h].vertices;
+      if (vs.empty()) throw error_at("handle " + std::to_string(h), "has no vertices");
+      const double share = 1.0 / static_cast<double>(vs.size());
+      for (const int v : vs) {
+        if (v < 0 || v >= skin_.vertex_count) {
+          throw error_at("handle " + std::to_string(h),
+                         "vertex " + std::to_string(v) + " outside 0.." +
+                             std::to_string(skin_.vertex_count - 1));
+        }
+        const auto p = static_cast<std::size_t>(v);
+        const Eigen::Vector4d x(skin_.rest[3 * p], skin_.rest[3 * p + 1], skin_.rest[3 * p + 2],
+                                1.0);
+        for (int k = 0; k < skin_.slots; ++k) {
+          const std::size_t slot = p * static_cast<std::size_t>(skin_.slots) + static_cast<std::size_t>(k);
+          const int t = skin_.index[slot];
+          U.block<4, 1>(4 * t, static_cast<Eigen::Index>(h)) += share * skin_.weight[slot] * x;
+        }
+      }
+    }
+    return U;
+  }
+
+  // Fits every rotation to its covariance S_j (block j of S) and stores R_j^T in r.
+  void local_step() {
+    for (std::size_t j = 0; j < rotations_.size(); ++j) {
+      const auto row = static_cast<Eigen::Index>(3 * j);
+      const Eigen::Matrix3d A = S_.block<3, 3>(row, 0).transpose();
+      refine_rotation(A, rotations_[j], 3);
+      r_.block<3, 3>(row, 0) = rotations_[j].toRotationMatrix().transpose();
+    }
+  }
+
+  std::string name_;
+  SolverOptions options_;
+  BlendSkin skin_;
+  int transforms_;
+  ConstRowMap A0_, K_, G_;
+  double handle_scale_ = 0.0;
+  Eigen::Index handle_count_ = -1;  // set_handles() not called yet
+  Eigen::MatrixXd M1_, M2_, m0_, P_, Q_, p0_;
+  Eigen::MatrixXd r_, S_, R_;
+  std::vector<Eigen::Quaterniond> rotations_;
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> make_solver(std::string_view name, const CharacterCache& cache,
+                                    const SolverOptions& options) {
+  if (name != "paper" && name != "arap") {
+    throw error_at("solver", "unknown solver '" + std::string(name) + "', expected paper or arap");
+  }
+  return std::make_unique<ReducedSolver>(std::string(name), cache, options);
+}
+
+}  // namespace mimic::deform
