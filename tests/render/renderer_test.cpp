@@ -1,6 +1,8 @@
 // The renderer on the EGL surfaceless platform (Mesa llvmpipe here): golden images of the rest
 // pose and a bent pose of two characters (plus a generated figure that needs no sample data),
 // the GPU blend against the CPU reconstruction, and the framing at several aspects.
+#include <ostream>
+
 #include <gtest/gtest.h>
 
 #include "firmware/render/framing.hpp"
@@ -23,6 +25,9 @@ const Sample kArmadillo{"armadillo", Eigen::Vector3f::UnitY(), -Eigen::Vector3f:
                         {0.62f, 0.30f, 0.17f}};
 const Sample kMan{"man", Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitY(),
                   {0.25f, 0.42f, 0.58f}};
+
+// For gtest's messages: the sample's name, not its bytes.
+void PrintTo(const Sample& s, std::ostream* os) { *os << s.name; }
 
 Look look_of(const Sample& s) {
   Look look;
@@ -57,6 +62,23 @@ TEST_P(Golden, RestAndBentPose) {
 
 INSTANTIATE_TEST_SUITE_P(Samples, Golden, ::testing::Values(kArmadillo, kMan),
                          [](const auto& info) { return std::string(info.param.name); });
+
+TEST(GoldenFigure, ToleranceCatchesASmallChange) {
+  // The golden tolerance must not hide a real change: a bend 8 degrees further, or the albedo
+  // a little darker, both fail against the golden of the original picture.
+  const testing::SkinnedMesh mesh = testing::generated_figure(6);
+  Look look;
+  look.colour = {0.30f, 0.55f, 0.35f};
+  const Image bent = draw(mesh, look, testing::bend_pose(mesh, 60.0f));
+  const Image further = draw(mesh, look, testing::bend_pose(mesh, 68.0f));
+  Look darker = look;
+  darker.colour *= 0.8f;
+  const Image dark = draw(mesh, darker, testing::bend_pose(mesh, 60.0f));
+  EXPECT_FALSE(within(compare_images(bent, further), ImageTolerance{}))
+      << compare_images(bent, further).str();
+  EXPECT_FALSE(within(compare_images(bent, dark), ImageTolerance{}))
+      << compare_images(bent, dark).str();
+}
 
 TEST(GoldenFigure, RestAndBentPose) {
   const testing::SkinnedMesh mesh = testing::generated_figure(6);
