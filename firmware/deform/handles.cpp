@@ -25,25 +25,36 @@ struct Graph {
   std::vector<double> length;
 };
 
+// The undirected edge graph in CSR form, built by counting (no global sort: this runs on every
+// bake for the rotation clusters): each vertex's face neighbours, then a small sort per vertex.
 Graph edge_graph(const TriMesh& mesh) {
-  std::vector<std::pair<int, int>> edges;
-  edges.reserve(static_cast<std::size_t>(mesh.face_count()) * 6);
+  const auto nv = static_cast<std::size_t>(mesh.vertex_count());
+  std::vector<int> count(nv + 1, 0);
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int k = 0; k < 3; ++k) count[static_cast<std::size_t>(mesh.F(f, k)) + 1] += 2;
+  std::partial_sum(count.begin(), count.end(), count.begin());
+  std::vector<int> raw(static_cast<std::size_t>(count.back()));
+  std::vector<int> fill(count.begin(), count.end() - 1);
   for (int f = 0; f < mesh.face_count(); ++f) {
     for (int k = 0; k < 3; ++k) {
-      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
-      edges.emplace_back(a, b);
-      edges.emplace_back(b, a);
+      const auto a = static_cast<std::size_t>(mesh.F(f, k));
+      raw[static_cast<std::size_t>(fill[a]++)] = mesh.F(f, (k + 1) % 3);
+      raw[static_cast<std::size_t>(fill[a]++)] = mesh.F(f, (k + 2) % 3);
     }
   }
-  std::sort(edges.begin(), edges.end());
-  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
   Graph g;
-  g.offset.assign(static_cast<std::size_t>(mesh.vertex_count()) + 1, 0);
-  for (const auto& e : edges) ++g.offset[static_cast<std::size_t>(e.first) + 1];
-  std::partial_sum(g.offset.begin(), g.offset.end(), g.offset.begin());
-  for (const auto& e : edges) {
-    g.neighbor.push_back(e.second);
-    g.length.push_back((mesh.V.row(e.first) - mesh.V.row(e.second)).norm());
+  g.offset.reserve(nv + 1);
+  g.offset.push_back(0);
+  g.neighbor.reserve(raw.size() / 2 + nv);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto begin = raw.begin() + count[v], end = raw.begin() + count[v + 1];
+    std::sort(begin, end);
+    const auto last = std::unique(begin, end);
+    for (auto it = begin; it != last; ++it) {
+      g.neighbor.push_back(*it);
+      g.length.push_back((mesh.V.row(static_cast<Eigen::Index>(v)) - mesh.V.row(*it)).norm());
+    }
+    g.offset.push_back(static_cast<int>(g.neighbor.size()));
   }
   return g;
 }
