@@ -13,8 +13,10 @@ namespace mimic::deform {
 using geometry::TriMesh;
 using geometry::Vertices;
 
-ArapSpokes arap_spokes(const TriMesh& rest) {
-  const geometry::SparseMatrix L = geometry::cotangent_matrix(rest);
+ArapSpokes arap_spokes(const TriMesh& rest) { return arap_spokes(geometry::cotangent_matrix(rest)); }
+
+ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& L) {
+  const auto nv = static_cast<int>(L.rows());
   double positive_sum = 0.0;
   long positive_count = 0;
   for (int j = 0; j < L.outerSize(); ++j) {
@@ -27,7 +29,7 @@ ArapSpokes arap_spokes(const TriMesh& rest) {
   }
   const double floor = positive_count > 0 ? 1e-6 * positive_sum / positive_count : 1e-6;
   ArapSpokes s;
-  s.offset.resize(rest.vertex_count() + 1);
+  s.offset.resize(nv + 1);
   std::vector<int> nb;
   std::vector<double> w;
   nb.reserve(L.nonZeros());
@@ -41,7 +43,7 @@ ArapSpokes arap_spokes(const TriMesh& rest) {
       w.push_back(std::max(it.value(), floor));
     }
   }
-  s.offset(rest.vertex_count()) = static_cast<int>(nb.size());
+  s.offset(nv) = static_cast<int>(nb.size());
   s.neighbor = Eigen::Map<Eigen::VectorXi>(nb.data(), static_cast<Eigen::Index>(nb.size()));
   s.weight = Eigen::Map<Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
   return s;

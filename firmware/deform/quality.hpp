@@ -9,6 +9,7 @@
 #include <span>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include "firmware/deform/solver.hpp"
 #include "firmware/geometry/mesh.hpp"
@@ -26,6 +27,8 @@ struct ArapSpokes {
   Eigen::VectorXd weight;    // 2 #E, weight of the undirected edge
 };
 ArapSpokes arap_spokes(const geometry::TriMesh& rest);
+// The same from the rest mesh's cotangent matrix (geometry::cotangent_matrix), when it is at hand.
+ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& cotangent);
 
 // Best-fit rotations per vertex: R_i = argmin sum_j w_ij |x'_i - x'_j - R (x_i - x_j)|^2, the
 // rotations of the one-rings. Output R: #V 3x3 matrices, stacked 3 #V by 3.

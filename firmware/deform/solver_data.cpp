@@ -209,6 +209,11 @@ void add_rotation_outer(RowMatrixXd& K, const ControlRow& u,
 }  // namespace
 
 SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space) {
+  return paper_solver_data(mesh, space, geometry::cotangent_matrix(mesh));
+}
+
+SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space,
+                             const Eigen::SparseMatrix<double>& L) {
   const int nv = mesh.vertex_count();
   const int n_iso = space.isoline_count();
   const int groups = space.field_count() * n_iso;  // one rotation per isovalue (paper's isoline)
@@ -217,7 +222,6 @@ SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space) {
     return c.field * n_iso + c.isovalue;
   };
   const BlendRows W = blend_rows(mesh, space);
-  const geometry::SparseMatrix L = geometry::cotangent_matrix(mesh);
   const Stencil S = stencil_from(L);
   const Eigen::MatrixX3d delta = L * mesh.V;  // rest Laplacian coordinates
   const double scale = 1.0 / std::max(delta.squaredNorm(), 1e-300);
@@ -289,23 +293,31 @@ SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space) {
 
 SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
                             const SolverDataOptions& options) {
+  return arap_solver_data(mesh, space, geometry::cotangent_matrix(mesh), options);
+}
+
+SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
+                            const Eigen::SparseMatrix<double>& L, const SolverDataOptions& options) {
   const int nv = mesh.vertex_count();
   const int k = std::clamp(options.arap_clusters, 1, nv);
   const Eigen::VectorXi cluster = geodesic_voronoi(mesh, farthest_point_samples(mesh, k));
   for (int i = 0; i < nv; ++i) {
     if (cluster(i) < 0) throw error_at("arap_solver_data", "mesh has more than one component");
   }
-  const ArapSpokes spokes = arap_spokes(mesh);
+  const ArapSpokes spokes = arap_spokes(L);
   const Stencil S = stencil_from(spokes, nv);
   const BlendRows W = blend_rows(mesh, space);
   const Eigen::Index n4 = 4 * space.transform_count();
 
-  // A0 = W^T Lpos W = sum_i W_i^T (Lpos W)_i; G = W^T B with B's spokes i -> j of cluster(i):
-  // row i of B is cluster(i)'s block sum_j w_ij e_ij, row j gets -w_ij e_ij in the same block.
+  // A0 = W^T Lpos W = sum_i W_i^T (Lpos W)_i; G = W^T B with B the covariance map: the spoke
+  // i -> j of cluster(i) adds w_ij e_ij (e_ij = V_i - V_j) to row i and -w_ij e_ij to row j, both
+  // in block cluster(i). Gathered by rows, row i of B is w_ij e_ij in block cluster(i) and in
+  // block cluster(j) for each neighbour j (w and -e are symmetric): one or two blocks a vertex.
   Accumulators acc(n4, 3 * k);
   std::vector<double> energy(kThreads, 0.0);
   parallel_ranges(nv, [&](int begin, int end, int t) {
-    ControlRow wi(space.transform_count()), lw(space.transform_count()), wj(space.transform_count());
+    ControlRow wi(space.transform_count()), lw(space.transform_count());
+    std::vector<std::pair<int, Eigen::Vector3d>> b;
     RowMatrixXd& A = acc.A[static_cast<std::size_t>(t)];
     RowMatrixXd& G = acc.K[static_cast<std::size_t>(t)];
     for (int i = begin; i < end; ++i) {
@@ -317,24 +329,23 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
         lw.add_blend_row(W, S.nb[static_cast<std::size_t>(q)], S.weight[static_cast<std::size_t>(q)]);
       }
       add_outer_upper(A, wi, lw);
-      const int g = cluster(i);
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      wj.clear();
+      b.clear();
+      auto add_block = [&](int g, const Eigen::Vector3d& e) {
+        auto it = std::find_if(b.begin(), b.end(), [&](const auto& p) { return p.first == g; });
+        if (it == b.end()) {
+          b.emplace_back(g, e);
+        } else {
+          it->second += e;
+        }
+      };
       for (int q = spokes.offset(i); q < spokes.offset(i + 1); ++q) {
         const int j = spokes.neighbor(q);
-        const Eigen::Vector3d e = spokes.weight(q) * (mesh.V.row(i) - mesh.V.row(j)).transpose();
-        sum += e;
-        energy[static_cast<std::size_t>(t)] +=
-            0.5 * spokes.weight(q) * (mesh.V.row(i) - mesh.V.row(j)).squaredNorm();
-        // -W_j^T e^T: one block per neighbour (few controls each).
-        ControlRow& neg = wj;
-        neg.clear();
-        neg.add_blend_row(W, j, -1.0);
-        const std::pair<int, Eigen::Vector3d> block{g, e};
-        add_rotation_outer(G, neg, std::span(&block, 1));
+        const Eigen::Vector3d e = (mesh.V.row(i) - mesh.V.row(j)).transpose();
+        energy[static_cast<std::size_t>(t)] += 0.5 * spokes.weight(q) * e.squaredNorm();
+        add_block(cluster(i), spokes.weight(q) * e);
+        add_block(cluster(j), spokes.weight(q) * e);
       }
-      const std::pair<int, Eigen::Vector3d> block{g, sum};
-      add_rotation_outer(G, wi, std::span(&block, 1));
+      add_rotation_outer(G, wi, b);
     }
   });
   acc.reduce();
@@ -369,8 +380,28 @@ void add_data(CacheWriter& writer, std::string_view name, const SolverData& d) {
 
 void add_solver_sections(const TriMesh& mesh, const ReducedSpace& space, CacheWriter& writer,
                          const SolverDataOptions& options) {
-  add_data(writer, "paper", paper_solver_data(mesh, space));
-  add_data(writer, "arap", arap_solver_data(mesh, space, options));
+  // One cotangent matrix for both; the two precomputations overlap (their serial parts too).
+  const geometry::SparseMatrix L = geometry::cotangent_matrix(mesh);
+  SolverData paper;
+  std::exception_ptr failure;
+  std::thread worker([&] {
+    try {
+      paper = paper_solver_data(mesh, space, L);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  SolverData arap;
+  try {
+    arap = arap_solver_data(mesh, space, L, options);
+  } catch (...) {
+    worker.join();
+    throw;
+  }
+  worker.join();
+  if (failure) std::rethrow_exception(failure);
+  add_data(writer, "paper", paper);
+  add_data(writer, "arap", arap);
 }
 
 }  // namespace mimic::deform

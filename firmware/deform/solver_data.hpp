@@ -23,6 +23,7 @@
 #include <string_view>
 
 #include <Eigen/Core>
+#include <Eigen/SparseCore>
 
 #include "firmware/deform/cache.hpp"
 #include "firmware/deform/reduced_space.hpp"
@@ -47,6 +48,12 @@ struct SolverDataOptions {
 // Inputs: mesh  V #V by 3, F #F by 3; space  its reduced space (same mesh).
 SolverData paper_solver_data(const geometry::TriMesh& mesh, const ReducedSpace& space);
 SolverData arap_solver_data(const geometry::TriMesh& mesh, const ReducedSpace& space,
+                            const SolverDataOptions& options = {});
+// The same with the mesh's cotangent matrix (geometry::cotangent_matrix) already at hand.
+SolverData paper_solver_data(const geometry::TriMesh& mesh, const ReducedSpace& space,
+                             const Eigen::SparseMatrix<double>& cotangent);
+SolverData arap_solver_data(const geometry::TriMesh& mesh, const ReducedSpace& space,
+                            const Eigen::SparseMatrix<double>& cotangent,
                             const SolverDataOptions& options = {});
 
 // Adds both solvers' sections to `writer` (called by the bake).
