@@ -12,3 +12,13 @@ target_link_libraries(mimic_render_test_support PUBLIC mimic_render mimic_geomet
 mimic_add_test(render_test
   SOURCES renderer_test.cpp render_errors_test.cpp render_units_test.cpp
   DEPS mimic_render_test_support mimic_display)
+
+# `mimic render` run as a user runs it: argument and truth.csv errors, a baked truth sequence.
+if(TARGET mimic)
+  mimic_add_test(cmd_render_test
+    SOURCES cmd_render_test.cpp
+    DEPS mimic_render fmt::fmt
+    LABELS host)
+  target_compile_definitions(cmd_render_test PRIVATE MIMIC_TOOL="$<TARGET_FILE:mimic>")
+  add_dependencies(cmd_render_test mimic)
+endif()
