@@ -732,6 +732,17 @@ Appliance load_appliance(const fs::path& file, const LoadOptions& options) {
   return throwing<Appliance>([&](Diagnostics& d) { return read_appliance(file, options, d); });
 }
 
+ConfigKind config_kind(const fs::path& file) {
+  try {
+    const toml::table root = toml::parse_file(file.string());
+    if (root.contains("character")) return ConfigKind::appliance;
+    if (root.contains("mesh")) return ConfigKind::character;
+    if (root.contains("map")) return ConfigKind::preset;
+  } catch (const toml::parse_error&) {
+  }
+  return ConfigKind::unknown;
+}
+
 Preset load_preset_named(const Character& character, const std::string& name_or_path,
                          const LoadOptions& options) {
   if (name_or_path.size() > 5 && name_or_path.ends_with(".toml"))

@@ -234,6 +234,11 @@ Preset load_preset(const std::filesystem::path& file, const Character& character
 Appliance load_appliance(const std::filesystem::path& file,
                          const LoadOptions& options = default_load_options());
 
+// What a file holds, judged by its top-level keys ([[character]]: appliance; mesh: character;
+// [[map]]: preset). unknown when it cannot be read or parsed, or holds none of them.
+enum class ConfigKind : std::uint8_t { appliance, character, preset, unknown };
+ConfigKind config_kind(const std::filesystem::path& file);
+
 // A preset of `character` by name (its `name`, or its file's stem) or by path (ending ".toml").
 Preset load_preset_named(const Character& character, const std::string& name_or_path,
                          const LoadOptions& options = default_load_options());

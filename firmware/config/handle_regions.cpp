@@ -129,26 +129,19 @@ std::vector<int> geodesic_extrema(const geometry::TriMesh& mesh, int count) {
   if (mesh.vertex_count() == 0 || count <= 0) return out;
   const auto adj = geometry::vertex_adjacency(mesh);
   const Eigen::RowVector3d centre = mesh.V.colwise().mean();
-  const auto dist = edge_distances(mesh, adj, nearest_vertex(mesh, centre));
+  // dist: the edge-path distance to the nearest of {middle, extremities found so far}.
+  auto dist = edge_distances(mesh, adj, nearest_vertex(mesh, centre));
   const double spacing = 0.15 * geometry::bbox_diagonal(mesh.V);
-  std::vector<int> order;
-  for (int v = 0; v < mesh.vertex_count(); ++v) {
-    const double d = dist[static_cast<std::size_t>(v)];
-    if (!std::isfinite(d)) continue;
-    bool peak = true;
-    for (int e = adj.offsets[static_cast<std::size_t>(v)];
-         e < adj.offsets[static_cast<std::size_t>(v) + 1] && peak; ++e)
-      peak = dist[static_cast<std::size_t>(adj.neighbors[static_cast<std::size_t>(e)])] <= d;
-    if (peak) order.push_back(v);
-  }
-  std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return dist[static_cast<std::size_t>(a)] > dist[static_cast<std::size_t>(b)];
-  });
-  for (int v : order) {
-    bool far = true;
-    for (int p : out) far = far && (mesh.V.row(v) - mesh.V.row(p)).norm() > spacing;
-    if (far) out.push_back(v);
-    if (static_cast<int>(out.size()) >= count) break;
+  while (static_cast<int>(out.size()) < count) {
+    int best = -1;
+    for (int v = 0; v < mesh.vertex_count(); ++v) {
+      const double d = dist[static_cast<std::size_t>(v)];
+      if (std::isfinite(d) && (best < 0 || d > dist[static_cast<std::size_t>(best)])) best = v;
+    }
+    if (best < 0 || dist[static_cast<std::size_t>(best)] < spacing) break;
+    out.push_back(best);
+    const auto from = edge_distances(mesh, adj, best);
+    for (std::size_t v = 0; v < dist.size(); ++v) dist[v] = std::min(dist[v], from[v]);
   }
   return out;
 }
@@ -159,6 +152,7 @@ std::vector<Region> resolve_handle_regions(const Character& character,
   std::vector<int> extrema;
   for (std::size_t i = 0; i < character.handles.size(); ++i) {
     const HandleRegion& h = character.handles[i];
+    const std::size_t reported = diag.items.size();
     if (h.kind == RegionKind::vertices) {
       regions[i] = read_vertex_file(h, mesh.vertex_count(), diag);
     } else if (h.kind == RegionKind::sphere) {
@@ -191,7 +185,7 @@ std::vector<Region> resolve_handle_regions(const Character& character,
                                       "{}]; the nearest vertex is {:.4g} away: expected a centre "
                                       "on the mesh or a larger radius)", h.name, h.radius,
                                       c.x(), c.y(), c.z(), nearest));
-    } else if (regions[i].empty()) {
+    } else if (regions[i].empty() && diag.items.size() == reported) {
       diag.error(h.where, fmt::format("handle '{}': its vertex file lists no vertex (expected "
                                       "at least one index)", h.name));
     }

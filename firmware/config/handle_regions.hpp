@@ -16,9 +16,10 @@ namespace mimic::config {
 
 using Region = std::vector<int>;
 
-// Geodesic extrema of the mesh: vertices whose edge-path distance from the vertex nearest the
-// centroid is a local maximum over their one-ring, farthest first, each at least 15 % of the
-// bbox diagonal away (straight line) from every earlier one. At most `count`.
+// Geodesic extrema of the mesh (as Plagemann et al. 2010 and Skeltrack find body extremities):
+// starting from the vertex nearest the centroid, repeatedly the vertex farthest, along mesh
+// edges, from that middle and from every extremity found so far. Stops at `count`, or when the
+// farthest is nearer than 15 % of the bbox diagonal. Farthest first; deterministic.
 std::vector<int> geodesic_extrema(const geometry::TriMesh& mesh, int count);
 
 // Resolves every handle of `character` on `mesh`. Problems (an empty region, a vertex file that

@@ -3,9 +3,17 @@
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/geometry/mesh_check.hpp"
+#include "firmware/geometry/mesh_clean.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 
 namespace mimic::config {
+
+geometry::TriMesh read_rest_mesh(const std::filesystem::path& mesh_file) {
+  geometry::TriMesh mesh = geometry::read_off(mesh_file);
+  geometry::clean_mesh(mesh);
+  return mesh;
+}
 
 CharacterCheck check_character(const Character& character, Diagnostics& diag) {
   CharacterCheck out;
@@ -18,9 +26,17 @@ CharacterCheck check_character(const Character& character, Diagnostics& diag) {
                            "MIMIC_SAMPLES)", character.mesh.string()));
   } else {
     try {
-      out.mesh = geometry::read_off(character.mesh);
+      out.mesh = read_rest_mesh(character.mesh);
     } catch (const Error& e) {
       diag.error(character.mesh_where, fmt::format("mesh file unreadable: {}", e.what()));
+    }
+    if (out.mesh && out.mesh->vertex_count() > 0) {
+      try {
+        geometry::check_mesh(*out.mesh, character.mesh.string());
+      } catch (const Error& e) {
+        diag.error(character.mesh_where, fmt::format("the bake refuses this mesh: {} (expected "
+                                                     "a manifold mesh in one piece)", e.what()));
+      }
     }
   }
   for (std::size_t i = 0; i < character.presets.size(); ++i)

@@ -13,12 +13,18 @@
 
 namespace mimic::config {
 
+// The character's rest mesh as the bake sees it: the OFF file with bit-identical vertices welded,
+// collapsed faces and unused vertices dropped (geometry::clean_mesh, what the import does), so
+// vertex indices (handle regions) agree with the cache's. Throws mimic::Error naming the file.
+geometry::TriMesh read_rest_mesh(const std::filesystem::path& mesh_file);
+
 struct CharacterCheck {
   std::optional<geometry::TriMesh> mesh;  // when it could be read
   std::vector<Region> regions;            // per handle (empty when the mesh could not be read)
 };
 
-// The mesh readable, the regions resolved (non-empty, disjoint), the preset files present.
+// The mesh readable and bakeable (geometry::check_mesh), the regions resolved on it (non-empty,
+// disjoint), the preset files present.
 CharacterCheck check_character(const Character& character, Diagnostics& diag);
 
 // A preset against its character: a mapped joint that is the reference joint moves by nothing

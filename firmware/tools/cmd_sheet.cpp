@@ -13,10 +13,10 @@
 
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
+#include "firmware/config/validate.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/core/skeleton.hpp"
-#include "firmware/geometry/mesh_io.hpp"
 #include "firmware/tools/support_canvas.hpp"
 
 namespace mimic::tools {
@@ -114,7 +114,7 @@ void run_sheet(const SheetOptions& o) {
   const auto options = config::default_load_options();
   const config::Character character = config::load_character(o.character, options);
   const config::Preset preset = config::load_preset_named(character, o.preset, options);
-  const geometry::TriMesh mesh = geometry::read_off(character.mesh);
+  const geometry::TriMesh mesh = config::read_rest_mesh(character.mesh);
   const auto regions = config::resolve_handle_regions(character, mesh);
   const auto centroids = config::region_centroids(mesh, regions);
 
