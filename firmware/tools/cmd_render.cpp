@@ -21,7 +21,6 @@
 
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
-#include "firmware/config/validate.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
@@ -29,6 +28,7 @@
 #include "firmware/deform/cache.hpp"
 #include "firmware/deform/reduced_space.hpp"
 #include "firmware/deform/solver.hpp"
+#include "firmware/deform/solver_quality.hpp"
 #include "firmware/motion/motion.hpp"
 #include "firmware/render/image.hpp"
 #include "firmware/render/png.hpp"
@@ -224,11 +224,9 @@ struct Animation {
 
 Animation make_animation(const config::Character& character, const config::Preset& preset,
                          const deform::CharacterCache& cache, const RenderArgs& a) {
-  const geometry::TriMesh mesh = config::read_rest_mesh(character.mesh);
-  if (mesh.vertex_count() != cache.vertex_count())
-    throw error_at(character.mesh.string(),
-                   fmt::format("the mesh has {} vertices, its cache {}: bake it again",
-                               mesh.vertex_count(), cache.vertex_count()));
+  // The baked mesh (the cache was checked fresh against character.mesh when it was opened):
+  // its vertex indices are the ones the solver's handles refer to.
+  const geometry::TriMesh mesh = deform::cache_mesh(cache);
   const std::vector<config::Region> regions = config::resolve_handle_regions(character, mesh);
   const auto centroids = config::region_centroids(mesh, regions);
   Animation animation;
