@@ -1,5 +1,6 @@
 #include "firmware/geometry/laplacian.hpp"
 
+#include <algorithm>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -38,23 +39,54 @@ Eigen::MatrixX3d cotangent_weights(const TriMesh& mesh) {
   return C;
 }
 
+// Assembled into its final compressed pattern (each column: the vertex's neighbours and itself,
+// sorted) found by counting, instead of setFromTriplets over 12 triplets a face: the bake builds
+// this matrix on every run and this is several times faster at 100k vertices.
 SparseMatrix cotangent_matrix(const TriMesh& mesh) {
   const Eigen::MatrixX3d C = cotangent_weights(mesh);
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(static_cast<std::size_t>(mesh.face_count()) * 12);
+  const auto nv = static_cast<std::size_t>(mesh.vertex_count());
+  std::vector<int> start(nv + 1, 0);
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int k = 0; k < 3; ++k) start[static_cast<std::size_t>(mesh.F(f, k)) + 1] += 3;
+  for (std::size_t v = 0; v < nv; ++v) start[v + 1] += start[v];
+  std::vector<int> raw(static_cast<std::size_t>(start[nv]));
+  {
+    std::vector<int> fill(start.begin(), start.end() - 1);
+    for (int f = 0; f < mesh.face_count(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const auto v = static_cast<std::size_t>(mesh.F(f, k));
+        for (int e = 0; e < 3; ++e) raw[static_cast<std::size_t>(fill[v]++)] = mesh.F(f, e);
+      }
+  }
+  SparseMatrix L(mesh.vertex_count(), mesh.vertex_count());
+  std::vector<int> outer(nv + 1, 0), inner;
+  inner.reserve(raw.size() / 2);
+  for (std::size_t v = 0; v < nv; ++v) {
+    const auto first = raw.begin() + start[v], last = raw.begin() + start[v + 1];
+    std::sort(first, last);
+    inner.insert(inner.end(), first, std::unique(first, last));
+    outer[v + 1] = static_cast<int>(inner.size());
+  }
+  L.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), L.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), L.innerIndexPtr());
+  std::fill(L.valuePtr(), L.valuePtr() + inner.size(), 0.0);
+  auto at = [&](int row, int col) -> double& {
+    const int* b = L.innerIndexPtr() + outer[static_cast<std::size_t>(col)];
+    const int* e = L.innerIndexPtr() + outer[static_cast<std::size_t>(col) + 1];
+    return L.valuePtr()[std::lower_bound(b, e, row) - L.innerIndexPtr()];
+  };
   for (int f = 0; f < mesh.face_count(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int i = mesh.F(f, (k + 1) % 3);
       const int j = mesh.F(f, (k + 2) % 3);
       const double w = C(f, k);
-      t.emplace_back(i, j, w);
-      t.emplace_back(j, i, w);
-      t.emplace_back(i, i, -w);
-      t.emplace_back(j, j, -w);
+      at(i, j) += w;
+      at(j, i) += w;
+      at(i, i) -= w;
+      at(j, j) -= w;
     }
   }
-  SparseMatrix L(mesh.vertex_count(), mesh.vertex_count());
-  L.setFromTriplets(t.begin(), t.end());
   return L;
 }
 

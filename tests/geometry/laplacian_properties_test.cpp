@@ -53,3 +53,25 @@ TEST(LaplacianProperties, ScaleBehaviour) {
   EXPECT_NEAR(mimic::geometry::bbox_diagonal(m.V), 3.0 * d1, 1e-12);
   EXPECT_GT(d1, 3.0);
 }
+
+TEST(LaplacianProperties, MatchesTheTripletAssemblyOfTheCotangentWeights) {
+  // The fast assembly against the textbook one: 4 triplets per half-edge, duplicates summed.
+  for (const TriMesh& m : {mimic::test::standing_torus(12, 7), mimic::test::icosphere(2)}) {
+    const Eigen::MatrixX3d C = mimic::geometry::cotangent_weights(m);
+    std::vector<Eigen::Triplet<double>> t;
+    for (int f = 0; f < m.face_count(); ++f)
+      for (int k = 0; k < 3; ++k) {
+        const int i = m.F(f, (k + 1) % 3), j = m.F(f, (k + 2) % 3);
+        t.emplace_back(i, j, C(f, k));
+        t.emplace_back(j, i, C(f, k));
+        t.emplace_back(i, i, -C(f, k));
+        t.emplace_back(j, j, -C(f, k));
+      }
+    Eigen::SparseMatrix<double> expected(m.vertex_count(), m.vertex_count());
+    expected.setFromTriplets(t.begin(), t.end());
+    const auto L = mimic::geometry::cotangent_matrix(m);
+    EXPECT_EQ(L.nonZeros(), expected.nonZeros());
+    EXPECT_LT((L - expected).norm(), 1e-12 * expected.norm());
+    EXPECT_TRUE(L.isCompressed());
+  }
+}
