@@ -1,6 +1,8 @@
 #include "firmware/deform/bake.hpp"
 
 #include <chrono>
+#include <exception>
+#include <thread>
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/geometry/laplacian.hpp"
@@ -49,6 +51,20 @@ BakeParams bake_params(const ReducedSpaceOptions& options) {
   return {options.fields, options.isolines, static_cast<std::int32_t>(options.controls), 0};
 }
 
+namespace {
+
+// The space from the Laplacian and mass the caller already has (the bake reuses L).
+ReducedSpace space_from(const geometry::TriMesh& mesh, const geometry::SparseMatrix& L,
+                        const geometry::SparseMatrix& M, const ReducedSpaceOptions& options,
+                        PhaseClock& clock) {
+  clock.start("eigenfields");
+  Eigenfields fields = eigenfields(L, M, options.fields);
+  clock.start("isolines");
+  return reduced_space_from_fields(mesh, M, std::move(fields), options);
+}
+
+}  // namespace
+
 ReducedSpace build_reduced_space(const geometry::TriMesh& mesh, const ReducedSpaceOptions& options,
                                  BakeReport* report, const BakeProgress& progress) {
   PhaseClock clock(report, progress);
@@ -57,23 +73,47 @@ ReducedSpace build_reduced_space(const geometry::TriMesh& mesh, const ReducedSpa
   clock.start("laplacian");
   const geometry::SparseMatrix L = geometry::cotangent_matrix(mesh);
   const geometry::SparseMatrix M = geometry::mass_matrix(mesh);
-  clock.start("eigenfields");
-  Eigenfields fields = eigenfields(L, M, options.fields);
-  clock.start("isolines");
-  return reduced_space_from_fields(mesh, M, std::move(fields), options);
+  return space_from(mesh, L, M, options, clock);
 }
 
 BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& options,
                 std::uint64_t source_hash, const std::filesystem::path& cache_path,
                 const BakeProgress& progress) {
   BakeReport report;
-  const ReducedSpace space = build_reduced_space(mesh, options, &report, progress);
   PhaseClock clock(&report, progress);
+  clock.start("check");
+  geometry::check_mesh(mesh, "bake");
+  clock.start("laplacian");
+  const geometry::SparseMatrix L = geometry::cotangent_matrix(mesh);
+  const geometry::SparseMatrix M = geometry::mass_matrix(mesh);
+#ifdef MIMIC_HAVE_SOLVER_DATA
+  // The arap solver's rotation clusters need only the mesh: they run beside the eigensolve.
+  Eigen::VectorXi clusters;
+  std::exception_ptr cluster_failure;
+  std::thread cluster_worker([&] {
+    try {
+      clusters = arap_rotation_clusters(mesh, SolverDataOptions{}.arap_clusters);
+    } catch (...) {
+      cluster_failure = std::current_exception();
+    }
+  });
+  ReducedSpace space;
+  try {
+    space = space_from(mesh, L, M, options, clock);
+  } catch (...) {
+    cluster_worker.join();
+    throw;
+  }
+  cluster_worker.join();
+  if (cluster_failure) std::rethrow_exception(cluster_failure);
+#else
+  const ReducedSpace space = space_from(mesh, L, M, options, clock);
+#endif
   clock.start("sections");
   CacheWriter writer = standard_sections(mesh, space);
 #ifdef MIMIC_HAVE_SOLVER_DATA
   clock.start("solver");
-  add_solver_sections(mesh, space, writer);
+  add_solver_sections(mesh, space, L, clusters, writer);
 #endif
   clock.start("write");
   CacheInfo info;

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <exception>
 #include <span>
+#include <string>
 #include <thread>
 #include <vector>
 
@@ -298,12 +299,26 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
 
 SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
                             const Eigen::SparseMatrix<double>& L, const SolverDataOptions& options) {
-  const int nv = mesh.vertex_count();
-  const int k = std::clamp(options.arap_clusters, 1, nv);
-  const Eigen::VectorXi cluster = geodesic_voronoi(mesh, farthest_point_samples(mesh, k));
-  for (int i = 0; i < nv; ++i) {
+  return arap_solver_data(mesh, space, L, arap_rotation_clusters(mesh, options.arap_clusters));
+}
+
+Eigen::VectorXi arap_rotation_clusters(const TriMesh& mesh, int count) {
+  const int k = std::clamp(count, 1, mesh.vertex_count());
+  Eigen::VectorXi cluster = geodesic_voronoi(mesh, farthest_point_samples(mesh, k));
+  for (int i = 0; i < mesh.vertex_count(); ++i) {
     if (cluster(i) < 0) throw error_at("arap_solver_data", "mesh has more than one component");
   }
+  return cluster;
+}
+
+SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
+                            const Eigen::SparseMatrix<double>& L, const Eigen::VectorXi& cluster) {
+  const int nv = mesh.vertex_count();
+  if (cluster.size() != nv || nv == 0 || cluster.minCoeff() < 0) {
+    throw error_at("arap_solver_data", "expected a rotation cluster for each of the " +
+                                           std::to_string(nv) + " vertices");
+  }
+  const int k = cluster.maxCoeff() + 1;
   const ArapSpokes spokes = arap_spokes(L);
   const Stencil S = stencil_from(spokes, nv);
   const BlendRows W = blend_rows(mesh, space);
@@ -380,8 +395,14 @@ void add_data(CacheWriter& writer, std::string_view name, const SolverData& d) {
 
 void add_solver_sections(const TriMesh& mesh, const ReducedSpace& space, CacheWriter& writer,
                          const SolverDataOptions& options) {
-  // One cotangent matrix for both; the two precomputations overlap (their serial parts too).
-  const geometry::SparseMatrix L = geometry::cotangent_matrix(mesh);
+  add_solver_sections(mesh, space, geometry::cotangent_matrix(mesh),
+                      arap_rotation_clusters(mesh, options.arap_clusters), writer);
+}
+
+void add_solver_sections(const TriMesh& mesh, const ReducedSpace& space,
+                         const Eigen::SparseMatrix<double>& L, const Eigen::VectorXi& clusters,
+                         CacheWriter& writer) {
+  // The two precomputations overlap (their serial parts too).
   SolverData paper;
   std::exception_ptr failure;
   std::thread worker([&] {
@@ -393,7 +414,7 @@ void add_solver_sections(const TriMesh& mesh, const ReducedSpace& space, CacheWr
   });
   SolverData arap;
   try {
-    arap = arap_solver_data(mesh, space, L, options);
+    arap = arap_solver_data(mesh, space, L, clusters);
   } catch (...) {
     worker.join();
     throw;

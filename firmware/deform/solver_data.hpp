@@ -56,9 +56,21 @@ SolverData arap_solver_data(const geometry::TriMesh& mesh, const ReducedSpace& s
                             const Eigen::SparseMatrix<double>& cotangent,
                             const SolverDataOptions& options = {});
 
+// The arap solver's k rotation clusters: geodesic Voronoi regions of k farthest-point samples,
+// cluster  #V (0 .. k-1). Needs only the mesh, so the bake computes it beside the eigensolve.
+// Throws mimic::Error for a mesh of more than one component.
+Eigen::VectorXi arap_rotation_clusters(const geometry::TriMesh& mesh, int count);
+SolverData arap_solver_data(const geometry::TriMesh& mesh, const ReducedSpace& space,
+                            const Eigen::SparseMatrix<double>& cotangent,
+                            const Eigen::VectorXi& clusters);
+
 // Adds both solvers' sections to `writer` (called by the bake).
 void add_solver_sections(const geometry::TriMesh& mesh, const ReducedSpace& space,
                          CacheWriter& writer, const SolverDataOptions& options = {});
+//   cotangent  geometry::cotangent_matrix(mesh); clusters  arap_rotation_clusters(mesh, k)
+void add_solver_sections(const geometry::TriMesh& mesh, const ReducedSpace& space,
+                         const Eigen::SparseMatrix<double>& cotangent,
+                         const Eigen::VectorXi& clusters, CacheWriter& writer);
 
 // Section name "solver.<solver>.<part>".
 std::string solver_section(std::string_view solver, std::string_view part);
