@@ -1,0 +1,9 @@
+# The motion pipeline: the joint filter against hand-computed sequences, retargeting on small
+# cases, and end to end through the reduced solver on a mesh baked in the test.
+mimic_add_test(test_motion
+  SOURCES joint_filter_test.cpp retarget_test.cpp
+  DEPS mimic_motion)
+
+mimic_add_test(test_motion_end_to_end
+  SOURCES motion_end_to_end_test.cpp
+  DEPS mimic_motion mimic_config mimic_deform)

@@ -1,0 +1,182 @@
+// End to end: a synthetic truth sequence (a standing visitor who raises the left hand and pushes
+// the right one down, with tracker jitter) drives a character through the joint filter, the
+// preset's mapping and the reduced solver (deform::make_solver on a cache baked here), and each
+// handle of the deformed mesh follows its joint's motion; when the visitor leaves, the
+// character is back at rest about a second later.
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "firmware/config/handle_regions.hpp"
+#include "firmware/deform/bake.hpp"
+#include "firmware/deform/blend.hpp"
+#include "firmware/deform/cache.hpp"
+#include "firmware/deform/solver.hpp"
+#include "firmware/deform/solver_quality.hpp"
+#include "firmware/motion/motion.hpp"
+#include "tests/geometry/test_meshes.hpp"
+
+namespace mimic::motion {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A standing visitor 2.5 m from the sensor, bone lengths giving a height of 1750 mm.
+Skeleton standing() {
+  Skeleton s;
+  s.tracked = true;
+  const double xy[kJointCount][2] = {
+      {0, 1000},    {0, 1200},    {0, 1500},    {0, 1700},    {200, 1450},  {250, 1200},
+      {280, 1000},  {290, 920},   {-200, 1450}, {-250, 1200}, {-280, 1000}, {-290, 920},
+      {100, 1000},  {100, 550},   {100, 100},   {100, 50},    {-100, 1000}, {-100, 550},
+      {-100, 100},  {-100, 50}};
+  for (int k = 0; k < kJointCount; ++k) {
+    s.position.row(k) << xy[k][0], xy[k][1], 2500;
+    s.state[static_cast<std::size_t>(k)] = JointState::Tracked;
+  }
+  return s;
+}
+
+double smooth(double x) {
+  x = std::clamp(x, 0.0, 1.0);
+  return x * x * (3 - 2 * x);
+}
+
+// The truth: hands move over the first second, hold still for the next. Camera mm.
+const Eigen::RowVector3d kLeftMove(-120, 150, 0), kRightMove(60, -100, -80);
+Eigen::RowVector3d left_at(double t) { return smooth(t) * kLeftMove; }
+Eigen::RowVector3d right_at(double t) { return smooth(t) * kRightMove; }
+
+class EndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion";
+    fs::create_directories(dir);
+    path_ = new fs::path(dir / "ellipsoid-e2e.mimic");
+    geometry::TriMesh mesh = test::icosphere(3);
+    mesh.V.col(0) *= 3;  // a limb-like body: tips at x = +-3
+    deform::bake(mesh, deform::ReducedSpaceOptions{}, 42, *path_);
+    cache_ = new deform::CharacterCache(deform::CharacterCache::open(*path_));
+  }
+  static void TearDownTestSuite() {
+    delete cache_;
+    fs::remove(*path_);
+    delete path_;
+  }
+  static fs::path* path_;
+  static deform::CharacterCache* cache_;
+};
+fs::path* EndToEnd::path_ = nullptr;
+deform::CharacterCache* EndToEnd::cache_ = nullptr;
+
+config::HandleRegion sphere(const std::string& name, Eigen::Vector3d c, double r, bool anchor) {
+  config::HandleRegion h;
+  h.name = name;
+  h.center = c;
+  h.radius = r;
+  h.anchor = anchor;
+  return h;
+}
+
+config::Mapping map(const std::string& handle, Joint j) {
+  config::Mapping m;
+  m.handle = handle;
+  m.joints = {j};
+  return m;
+}
+
+Eigen::RowVector3d centroid(const Eigen::MatrixXd& X, const std::vector<int>& region) {
+  Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
+  for (int v : region) c += X.row(v);
+  return c / static_cast<double>(region.size());
+}
+
+TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
+  const geometry::TriMesh mesh = deform::cache_mesh(*cache_);
+  config::Character character;
+  character.name = "ellipsoid";
+  character.handles = {sphere("plus", {3, 0, 0}, 0.7, false), sphere("minus", {-3, 0, 0}, 0.7, false),
+                       sphere("belly", {0, -1, 0}, 0.45, true)};
+  config::Preset preset;
+  preset.name = "test";
+  preset.mirror = false;
+  preset.mappings = {map("plus", Joint::HandLeft), map("minus", Joint::HandRight)};
+  const auto regions = config::resolve_handle_regions(character, mesh);
+  const auto rest = config::region_centroids(mesh, regions);
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  Motion motion = make_motion(character, preset, rest, lo, hi);
+  ASSERT_EQ(motion.setup.handles, (std::vector<int>{0, 1, 2}));
+
+  auto solver = deform::make_solver("paper", *cache_);
+  std::vector<deform::Handle> handles;
+  for (int h : motion.setup.handles) handles.push_back({regions[static_cast<std::size_t>(h)]});
+  solver->set_handles(handles);
+  std::vector<float> T = deform::identity_transforms(cache_->transform_count());
+  std::vector<float> X(static_cast<std::size_t>(cache_->vertex_count()) * 3);
+  auto pose = [&]() -> Eigen::MatrixXd {
+    deform::blend_vertices(cache_->skin(), T, X);
+    return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+               X.data(), cache_->vertex_count(), 3)
+        .cast<double>();
+  };
+
+  // What the mapping should make of a truth move d (camera mm), worked out from retarget.hpp:
+  // facing view P = diag(-1, 1, -1), form scaling w / u with w the view extent of the rest bbox
+  // (z: the mean of x and y) and u = 1750 mm the visitor's height, identity display rotation.
+  const Eigen::Vector3d w(hi.x() - lo.x(), hi.y() - lo.y(), 0.5 * (hi.x() - lo.x() + hi.y() - lo.y()));
+  auto expected = [&](const Eigen::RowVector3d& d) -> Eigen::RowVector3d {
+    return Eigen::RowVector3d(-d.x() * w.x(), d.y() * w.y(), -d.z() * w.z()) / 1750.0;
+  };
+
+  std::mt19937 rng(7);
+  std::normal_distribution<double> jitter(0.0, 3.0);  // mm, the tracker's noise
+  const double dt = 1.0 / 30;
+  double t = 0;
+  Eigen::MatrixXd Xp;
+  for (int frame = 0; frame < 60; ++frame, t += dt) {
+    Skeleton s = standing();
+    s.position.row(index(Joint::HandLeft)) += left_at(t);
+    s.position.row(index(Joint::HandRight)) += right_at(t);
+    for (int k = 0; k < kJointCount; ++k)
+      for (int c = 0; c < 3; ++c) s.position(k, c) += jitter(rng);
+    s.timestamp_us = static_cast<std::uint64_t>(t * 1e6);
+    const Targets& targets = motion_step(motion, s, t);
+    solver->solve(targets, T);
+    if (frame >= 10) {  // while moving: the targets track the truth within a few frames' lag
+      const Eigen::RowVector3d want = rest.row(0) + expected(left_at(t));
+      EXPECT_LT((targets.row(0) - want).norm(), 0.12) << "frame " << frame;
+    }
+  }
+  // Held still for a second: targets on the truth (within the jitter), the mesh's handles on
+  // their targets, the anchor at rest.
+  const Targets& held = motion.state.targets;
+  const Eigen::RowVector3d plus_move = expected(kLeftMove), minus_move = expected(kRightMove);
+  ASSERT_GT(plus_move.norm(), 0.4);
+  EXPECT_LT((held.row(0) - (rest.row(0) + plus_move)).norm(), 0.05 * plus_move.norm()) << held;
+  EXPECT_LT((held.row(1) - (rest.row(1) + minus_move)).norm(), 0.05 * minus_move.norm()) << held;
+  Xp = pose();
+  for (int h = 0; h < 2; ++h) {
+    const Eigen::RowVector3d moved = centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
+    const Eigen::RowVector3d want = held.row(h) - rest.row(h);
+    EXPECT_LT((moved - want).norm(), 0.15 * want.norm()) << "handle " << h << ": " << moved
+                                                          << " for " << want;
+    EXPECT_GT(moved.dot(want), 0.9 * want.squaredNorm()) << "handle " << h;
+  }
+  EXPECT_LT((centroid(Xp, regions[2]) - rest.row(2)).norm(), 0.05) << "the anchor holds";
+
+  // The visitor leaves: about a second later the character is back at rest.
+  Skeleton nobody;
+  for (int frame = 0; frame < 33; ++frame, t += dt) solver->solve(motion_step(motion, nobody, t), T);
+  EXPECT_TRUE(motion.state.targets.isApprox(motion.setup.rest));
+  Xp = pose();
+  // The solver comes back from its warm start by iterating: every vertex within 0.5 % of the
+  // bbox diagonal of its rest position, the handles within 0.1 %.
+  const double diagonal = (hi - lo).norm();
+  EXPECT_LT((Xp - mesh.V).rowwise().norm().maxCoeff(), 5e-3 * diagonal) << "the rest pose again";
+  for (int h = 0; h < 3; ++h)
+    EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(),
+              1e-3 * diagonal);
+}
+
+}  // namespace
+}  // namespace mimic::motion
