@@ -5,7 +5,7 @@
 //
 // Per handle set (set_handles): A = A0 + h U U^T, U = (Phi W)^T (4T by m), factored once
 // (Cholesky); then everything a frame needs is folded into small dense matrices:
-//   R = M1 r + M2 C + m0     (4T by 3: M1 = A^-1 K, M2 = A^-1 h U)
+//   R = M1 r + M2 C + m0     (4T by 3: M1 = A^-1 K, M2 = A^-1 h U; float at run time)
 //   S = P r + Q C + p0       (3k by 3: P = G^T M1, Q = G^T M2), S's block j is rotation j's
 //                            covariance, so an iteration (local step) costs O(k^2), independent
 //                            of #V and of T, and R is formed once at the end of the frame.
@@ -74,12 +74,17 @@ class ReducedSolver final : public Solver {
     for (Eigen::Index t = 0; t < n4 / 4; ++t) {
       for (int c = 0; c < 3; ++c) identity(4 * t + c, c) = ridge;
     }
-    M1_ = llt.solve(Eigen::MatrixXd(K_));
-    M2_ = llt.solve(handle_scale_ * U);
-    m0_ = llt.solve(identity);
-    P_.noalias() = G_.transpose() * M1_;
-    Q_.noalias() = G_.transpose() * M2_;
-    p0_.noalias() = G_.transpose() * m0_;
+    const Eigen::MatrixXd M1 = llt.solve(Eigen::MatrixXd(K_));
+    const Eigen::MatrixXd M2 = llt.solve(handle_scale_ * U);
+    const Eigen::MatrixXd m0 = llt.solve(identity);
+    // Formed in double, used in float: a frame is a few small dense products whose results are
+    // rotations to fit and float transforms, and float halves their cost (twice the SIMD lanes).
+    P_ = (G_.transpose() * M1).cast<float>();
+    Q_ = G_.transpose() * M2;
+    p0_ = G_.transpose() * m0;
+    M1_ = M1.cast<float>();
+    M2_ = M2.cast<float>();
+    m0_ = m0.cast<float>();
     handle_count_ = m;
     reset();
   }
@@ -97,20 +102,20 @@ class ReducedSolver final : public Solver {
                                             " floats, expected " +
                                             std::to_string(transforms_ * kTransformFloats));
     }
-    const Eigen::Matrix<double, Eigen::Dynamic, 3> offset_S = Q_ * targets + p0_;
+    const MatrixX3f offset_S = (Q_ * targets + p0_).cast<float>();
     for (int it = 0; it < options_.iterations; ++it) {
-      S_.noalias() = P_ * r_;
+      S_.noalias() = P_.lazyProduct(r_);  // row-major P: one pass, dot products, no packing
       S_ += offset_S;
       local_step();
     }
-    R_.noalias() = M1_ * r_;
-    R_.noalias() += M2_ * targets;
+    R_.noalias() = M1_.lazyProduct(r_);
+    R_.noalias() += M2_ * targets.cast<float>();
     R_ += m0_;
     for (int t = 0; t < transforms_; ++t) {
       for (int c = 0; c < 3; ++c) {
         for (int a = 0; a < 4; ++a) {
           transforms[static_cast<std::size_t>(t * kTransformFloats + c * 4 + a)] =
-              static_cast<float>(R_(4 * t + a, c));
+              R_(4 * t + a, c);
         }
       }
     }
@@ -162,9 +167,9 @@ class ReducedSolver final : public Solver {
   void local_step() {
     for (std::size_t j = 0; j < rotations_.size(); ++j) {
       const auto row = static_cast<Eigen::Index>(3 * j);
-      const Eigen::Matrix3d A = S_.block<3, 3>(row, 0).transpose();
+      const Eigen::Matrix3d A = S_.block<3, 3>(row, 0).transpose().cast<double>();
       refine_rotation(A, rotations_[j], 3);
-      r_.block<3, 3>(row, 0) = rotations_[j].toRotationMatrix().transpose();
+      r_.block<3, 3>(row, 0) = rotations_[j].toRotationMatrix().transpose().cast<float>();
     }
   }
 
@@ -175,8 +180,14 @@ class ReducedSolver final : public Solver {
   ConstRowMap A0_, K_, G_;
   double handle_scale_ = 0.0;
   Eigen::Index handle_count_ = -1;  // set_handles() not called yet
-  Eigen::MatrixXd M1_, M2_, m0_, P_, Q_, p0_;
-  Eigen::MatrixXd r_, S_, R_;
+  using MatrixX3f = Eigen::Matrix<float, Eigen::Dynamic, 3>;
+  using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  RowMatrixXf M1_, P_;  // 4T by 3k, 3k by 3k
+  Eigen::MatrixXf M2_;  // 4T by m
+  Eigen::MatrixXd Q_;            // 3k by m (targets stay double until the offset is formed)
+  MatrixX3f m0_;                 // 4T by 3
+  Eigen::Matrix<double, Eigen::Dynamic, 3> p0_;
+  MatrixX3f r_, S_, R_;
   std::vector<Eigen::Quaterniond> rotations_;
 };
 
