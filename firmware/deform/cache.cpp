@@ -6,9 +6,13 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cstring>
+#include <functional>
 #include <limits>
+#include <numeric>
+#include <thread>
 #include <unordered_set>
 
 #include <fmt/format.h>
@@ -302,10 +306,33 @@ void check_sections(CharacterCache::State& s, const FileHeader& h) {
                                "outside the {} byte file or misaligned",
                                name, e.offset, e.bytes, s.map.size));
     const std::byte* data = s.map.data + e.offset;
-    if (XXH3_64bits(data, e.bytes) != e.checksum)
-      throw s.fail(fmt::format("corrupted cache: the checksum of section '{}' does not match", name));
     s.sections.push_back({name, type, e.rows, e.cols, data, static_cast<std::size_t>(e.bytes)});
   }
+  // Checksums last, on two threads (the bulk of a load is hashing ~30 MB): sections go to the
+  // less loaded thread, largest first; the first bad section in table order is reported.
+  std::vector<std::uint32_t> order(h.section_count);
+  std::iota(order.begin(), order.end(), 0u);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return table[a].bytes > table[b].bytes; });
+  std::array<std::vector<std::uint32_t>, 2> share;
+  std::array<std::uint64_t, 2> load{0, 0};
+  for (const std::uint32_t i : order) {
+    const int t = load[0] <= load[1] ? 0 : 1;
+    share[static_cast<std::size_t>(t)].push_back(i);
+    load[static_cast<std::size_t>(t)] += table[i].bytes;
+  }
+  std::vector<char> bad(h.section_count, 0);
+  auto check = [&](const std::vector<std::uint32_t>& list) {
+    for (const std::uint32_t i : list)
+      bad[i] = XXH3_64bits(s.map.data + table[i].offset, table[i].bytes) != table[i].checksum;
+  };
+  std::thread helper(check, std::cref(share[1]));
+  check(share[0]);
+  helper.join();
+  for (std::uint32_t i = 0; i < h.section_count; ++i)
+    if (bad[i])
+      throw s.fail(fmt::format("corrupted cache: the checksum of section '{}' does not match",
+                               s.sections[i].name));
 }
 
 }  // namespace
