@@ -44,12 +44,17 @@ GlShader compile(GLenum type, const std::string& source, const char* name) {
   return shader;
 }
 
-GlProgram link(const std::string& vertex, const std::string& fragment, const char* name) {
+// captured: the vertex outputs a transform-feedback pass records, interleaved (none: a draw).
+GlProgram link(const std::string& vertex, const std::string& fragment, const char* name,
+               std::vector<const char*> captured = {}) {
   const GlShader vs = compile(GL_VERTEX_SHADER, vertex, name);
   const GlShader fs = compile(GL_FRAGMENT_SHADER, fragment, name);
   GlProgram program(glCreateProgram());
   glAttachShader(program.get(), vs.get());
   glAttachShader(program.get(), fs.get());
+  if (!captured.empty())
+    glTransformFeedbackVaryings(program.get(), static_cast<GLsizei>(captured.size()),
+                                captured.data(), GL_INTERLEAVED_ATTRIBS);
   glLinkProgram(program.get());
   GLint ok = GL_FALSE;
   glGetProgramiv(program.get(), GL_LINK_STATUS, &ok);
@@ -108,9 +113,11 @@ struct Renderer::State {
   std::size_t upload_bytes = 0;
 
   bool gl_ready = false;
-  GlProgram character_program, background_program, floor_program, darken_program;
-  GlVertexArray character_vao, empty_vao;
-  GlBuffer rest_buffer, normal_buffer, slot_buffer, index_buffer, dynamic_buffer;
+  GlProgram character_program, background_program, floor_program, darken_program, blend_program;
+  GlVertexArray character_vao, blend_vao, empty_vao;
+  // GPU path: rest, normal_buffer and slots feed the blend pass, which writes blended_buffer
+  // (#V by 6 interleaved); CPU path: blended_buffer holds #V by 3 positions then #V by 3 normals.
+  GlBuffer rest_buffer, normal_buffer, slot_buffer, index_buffer, blended_buffer;
   GlTexture transform_texture;
   GLint max_texture_size = 0;
   int samples = 0;
@@ -128,6 +135,7 @@ struct Renderer::State {
   void ensure_framebuffer(const FrameTarget& t);
   void upload_transforms(std::span<const float> transforms);
   void upload_cpu_blend(std::span<const float> transforms);
+  void blend_on_gpu();
   void draw_frame();
   void draw_character(bool shadow);
 };
@@ -165,18 +173,20 @@ void Renderer::State::upload_character() {
   if (2 + groups > max_attributes)
     throw error_at(kWhere, fmt::format("K = {} slots need {} vertex attributes, the GPU has {}",
                                        skin.slots, 2 + groups, max_attributes));
-  character_program = link(shaders::character_vertex(groups), shaders::character_fragment(),
+  character_program = link(shaders::character_vertex(), shaders::character_fragment(),
                            "character");
 
   const auto V = static_cast<std::size_t>(skin.vertex_count);
-  character_vao = make_vertex_array();
-  glBindVertexArray(character_vao.get());
-  index_buffer = make_buffer();
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer.get());
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
-               static_cast<GLsizeiptr>(character.faces.size() * sizeof(std::int32_t)),
-               character.faces.data(), GL_STATIC_DRAW);
+  blended_buffer = make_buffer();
+  glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 6 * sizeof(float)), nullptr,
+               gpu ? GL_DYNAMIC_COPY : GL_STREAM_DRAW);
   if (gpu) {
+    // The blend pass: rest attributes and slots in, blended positions and normals out.
+    blend_program = link(shaders::blend_vertex(groups), shaders::darken_fragment(), "blend",
+                         {"tf_position", "tf_normal"});
+    blend_vao = make_vertex_array();
+    glBindVertexArray(blend_vao.get());
     rest_buffer = make_buffer();
     glBindBuffer(GL_ARRAY_BUFFER, rest_buffer.get());
     glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 3 * sizeof(float)),
@@ -198,6 +208,8 @@ void Renderer::State::upload_character() {
       glVertexAttribIPointer(static_cast<GLuint>(2 + g), 4, GL_UNSIGNED_INT, stride,
                              reinterpret_cast<const void*>(g * 4 * sizeof(std::uint32_t)));
     }
+    glEnableVertexAttribArray(0);
+    glEnableVertexAttribArray(1);
     transform_texture = make_texture();
     glBindTexture(GL_TEXTURE_2D, transform_texture.get());
     glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 3, skin.transform_count);
@@ -205,14 +217,22 @@ void Renderer::State::upload_character() {
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
   } else {
     blended.assign(V * 6, 0.0f);
-    dynamic_buffer = make_buffer();
-    glBindBuffer(GL_ARRAY_BUFFER, dynamic_buffer.get());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(blended.size() * sizeof(float)),
-                 nullptr, GL_STREAM_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
-                          reinterpret_cast<const void*>(V * 3 * sizeof(float)));
   }
+
+  // The draws (shadow and lit) read the blended positions and normals.
+  character_vao = make_vertex_array();
+  glBindVertexArray(character_vao.get());
+  index_buffer = make_buffer();
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer.get());
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(character.faces.size() * sizeof(std::int32_t)),
+               character.faces.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
+  const auto stride = static_cast<GLsizei>(gpu ? 6 * sizeof(float) : 3 * sizeof(float));
+  const std::size_t normals_at = gpu ? 3 * sizeof(float) : V * 3 * sizeof(float);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
+                        reinterpret_cast<const void*>(normals_at));
   glEnableVertexAttribArray(0);
   glEnableVertexAttribArray(1);
   glBindVertexArray(0);
@@ -256,10 +276,28 @@ void Renderer::State::upload_cpu_blend(std::span<const float> transforms) {
   const std::span<float> normals(blended.data() + V * 3, V * 3);
   deform::blend_vertices(character.skin, transforms, positions);
   vertex_normals(positions, character.faces, normals);
-  glBindBuffer(GL_ARRAY_BUFFER, dynamic_buffer.get());
+  glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
   glBufferSubData(GL_ARRAY_BUFFER, 0, static_cast<GLsizeiptr>(blended.size() * sizeof(float)),
                   blended.data());
   upload_bytes = blended.size() * sizeof(float);
+}
+
+// X = W R for every vertex in one pass with the rasterizer off, captured by transform feedback
+// into blended_buffer: the shadow and the lit pass then draw it without blending twice.
+void Renderer::State::blend_on_gpu() {
+  glEnable(GL_RASTERIZER_DISCARD);
+  glUseProgram(blend_program.get());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, transform_texture.get());
+  set(blend_program.get(), "u_transforms", 0);
+  glBindVertexArray(blend_vao.get());
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get());
+  glBeginTransformFeedback(GL_POINTS);
+  glDrawArrays(GL_POINTS, 0, character.skin.vertex_count);
+  glEndTransformFeedback();
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+  glBindVertexArray(0);
+  glDisable(GL_RASTERIZER_DISCARD);
 }
 
 void Renderer::State::draw_character(bool shadow) {
@@ -272,11 +310,6 @@ void Renderer::State::draw_character(bool shadow) {
   set(p, "u_height", framing.extent.y());
   set(p, "u_colour", Eigen::Vector3f(look.colour.cwiseMax(0.0f).cwiseMin(1.0f)));
   set(p, "u_eye", framing.eye);
-  if (options.blend == BlendPath::gpu) {
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, transform_texture.get());
-    set(p, "u_transforms", 0);
-  }
   glBindVertexArray(character_vao.get());
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(character.faces.size()), GL_UNSIGNED_INT,
                  nullptr);
@@ -384,10 +417,12 @@ bool Renderer::render(std::span<const float> transforms) {
     s.framing = frame_character(s.character.skin.rest, s.look.orientation, aspect, framing);
     s.framed_aspect = aspect;
   }
-  if (s.options.blend == BlendPath::gpu)
+  if (s.options.blend == BlendPath::gpu) {
     s.upload_transforms(transforms);
-  else
+    s.blend_on_gpu();
+  } else {
     s.upload_cpu_blend(transforms);
+  }
   s.draw_frame();
   s.surface.present();
   return true;

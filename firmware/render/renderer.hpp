@@ -2,8 +2,9 @@
 // The renderer: draws one deforming character on a Surface (surface.hpp) with OpenGL ES 3.0.
 //
 // Per frame the CPU sends only the T control transforms (T by 12 floats, deform/blend.hpp) and a
-// few uniforms; the vertex shader blends them, X = W R (Eq. 8), from per-vertex slot attributes
-// uploaded once per character (skin_attributes.hpp). BlendPath::cpu is the fallback: blend on the
+// few uniforms; a vertex shader blends them, X = W R (Eq. 8), from per-vertex slot attributes
+// uploaded once per character (skin_attributes.hpp), in one transform-feedback pass whose output
+// both the shadow and the lit pass draw (so the blend runs once a frame, not once a pass). BlendPath::cpu is the fallback: blend on the
 // CPU (deform::blend_vertices), recompute normals, upload #V by 6 floats a frame.
 //
 // Passes: background gradient, floor with a soft contact shade, the character flattened onto the

@@ -30,15 +30,17 @@ std::string slot_calls(int groups) {
 
 }  // namespace
 
-std::string character_vertex(int blend_groups) {
+std::string blend_vertex(int blend_groups) {
   // Transforms: an RGBA32F texture 3 wide and T high; texel (r, t) is row r of transform t's
   // 3x4 [A | t] (deform/blend.hpp), so the frame's upload is the transforms array as it is.
   // Normals: the blended linear part L applied through its cofactor matrix (det(L) L^-T, whose
   // rows are cross products of L's rows), which stays right under non-uniform scale and shear.
-  std::string blend_code;
-  if (blend_groups > 0) {
-    blend_code = slot_inputs(blend_groups) + R"(
+  return std::string(kHeader) + slot_inputs(blend_groups) + R"(
+layout(location = 0) in vec3 a_position;  // rest, model space
+layout(location = 1) in vec3 a_normal;    // rest normal
 uniform highp sampler2D u_transforms;
+out vec3 tf_position;  // captured by transform feedback (interleaved with tf_normal)
+out vec3 tf_normal;
 
 void accumulate(uvec4 slots, inout vec4 r0, inout vec4 r1, inout vec4 r2, inout float total) {
   for (int k = 0; k < 4; ++k) {
@@ -54,24 +56,25 @@ void accumulate(uvec4 slots, inout vec4 r0, inout vec4 r1, inout vec4 r2, inout 
   }
 }
 
-void blend(inout vec3 p, inout vec3 n) {
+void main() {
   vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
   float total = 0.0;
 )" + slot_calls(blend_groups) + R"(
   // The weights were quantized to 16 bits: renormalize so they sum to 1 again.
   float s = total > 0.0 ? 1.0 / total : 0.0;
   r0 *= s; r1 *= s; r2 *= s;
-  vec4 q = vec4(p, 1.0);
-  p = vec3(dot(r0, q), dot(r1, q), dot(r2, q));
-  n = vec3(dot(cross(r1.xyz, r2.xyz), n), dot(cross(r2.xyz, r0.xyz), n),
-           dot(cross(r0.xyz, r1.xyz), n));
+  vec4 q = vec4(a_position, 1.0);
+  tf_position = vec3(dot(r0, q), dot(r1, q), dot(r2, q));
+  tf_normal = vec3(dot(cross(r1.xyz, r2.xyz), a_normal), dot(cross(r2.xyz, r0.xyz), a_normal),
+                   dot(cross(r0.xyz, r1.xyz), a_normal));
+  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 }
 )";
-  } else {
-    blend_code = "void blend(inout vec3 p, inout vec3 n) {}\n";
-  }
+}
+
+std::string character_vertex() {
   return std::string(kHeader) + R"(
-layout(location = 0) in vec3 a_position;  // rest (GPU blend) or blended (CPU path), model space
+layout(location = 0) in vec3 a_position;  // blended (on the GPU or the CPU), model space
 layout(location = 1) in vec3 a_normal;
 uniform mat4 u_model;            // model -> world (upright, on the floor)
 uniform mat4 u_view_projection;  // world -> clip
@@ -81,12 +84,9 @@ uniform float u_height;          // character height, world units
 out vec3 v_world;
 out vec3 v_normal;
 out float v_lift;                // height above the floor / character height (shadow pass)
-)" + blend_code + R"(
+
 void main() {
-  vec3 p = a_position;
-  vec3 n = a_normal;
-  blend(p, n);
-  vec4 world = u_model * vec4(p, 1.0);
+  vec4 world = u_model * vec4(a_position, 1.0);
   v_lift = 0.0;
   if (u_shadow) {
     v_lift = max(world.y, 0.0) / u_height;
@@ -94,7 +94,7 @@ void main() {
     world.y = 0.0;
   }
   v_world = world.xyz;
-  v_normal = mat3(u_model) * n;
+  v_normal = mat3(u_model) * a_normal;
   gl_Position = u_view_projection * world;
 }
 )";

@@ -1,14 +1,16 @@
 #pragma once
 // GLSL ES 3.00 sources of the renderer's passes (shaders.cpp): background gradient, floor with a
-// soft contact shade, the character (GPU blend or CPU-blended positions; also drawn flattened to
+// soft contact shade, the GPU blend (transform feedback), the character (blended positions; also drawn flattened to
 // the floor as its shadow), and the shadow darkening pass.
 #include <string>
 
 namespace mimic::render::shaders {
 
-// blend_groups: G uvec4 slot attributes (skin_attributes.hpp) for the GPU vertex blend
-// (X = W R, Eq. 8, in the vertex shader); 0 for positions and normals blended on the CPU.
-std::string character_vertex(int blend_groups);
+// The GPU vertex blend (X = W R, Eq. 8) as a transform-feedback pass: from the rest position,
+// normal and G uvec4 slot attributes (skin_attributes.hpp) to tf_position, tf_normal.
+std::string blend_vertex(int blend_groups);
+// The character drawn from blended positions and normals (either path; also the shadow).
+std::string character_vertex();
 std::string character_fragment();
 
 std::string background_vertex();  // a full-screen triangle
