@@ -34,12 +34,7 @@ struct SheetOptions {
   int height = 1000;
 };
 
-// Distinct region colours (linear RGB), anchors drawn in grey.
-const Vector3f kPalette[] = {{0.80f, 0.10f, 0.08f}, {0.05f, 0.35f, 0.85f}, {0.05f, 0.55f, 0.10f},
-                             {0.85f, 0.45f, 0.00f}, {0.45f, 0.08f, 0.65f}, {0.00f, 0.55f, 0.55f},
-                             {0.75f, 0.08f, 0.45f}, {0.50f, 0.45f, 0.00f}, {0.25f, 0.25f, 0.80f},
-                             {0.60f, 0.25f, 0.10f}};
-const Vector3f kAnchor{0.30f, 0.30f, 0.33f};
+// Region colours: kHandlePalette, anchors kAnchorColour (support_canvas.hpp).
 const Vector3f kInk{0.02f, 0.02f, 0.03f};
 
 // A standing visitor in the SDK's joint order (mm; x the visitor's right, y up), for drawing.
@@ -100,13 +95,41 @@ void draw_mesh(Canvas& canvas, const geometry::TriMesh& mesh, const Projection& 
   }
 }
 
+// The boxes of the labels drawn so far, so that a new one moves off those it would cover.
+struct Placed {
+  std::vector<Eigen::AlignedBox2f> boxes;
+  bool free(const Eigen::AlignedBox2f& b) const {
+    for (const auto& o : boxes)
+      if (o.intersects(b)) return false;
+    return true;
+  }
+};
+
+Vector2f label_size(const std::string& text, int scale) {
+  return {static_cast<float>(text_width(text, scale) + 4), static_cast<float>(text_height(scale) + 2)};
+}
+
+// Where a label of `size` wanted at `at` goes: inside the canvas, moved up or down by whole lines
+// when it would cover an earlier label. Reserves the place.
+Vector2f place(const Canvas& canvas, Placed& placed, const Vector2f& at, const Vector2f& size) {
+  auto clamped = [&](Vector2f p) {
+    p.x() = std::clamp(p.x(), 2.0f, static_cast<float>(canvas.width) - size.x() - 2);
+    p.y() = std::clamp(p.y(), 2.0f, static_cast<float>(canvas.height) - size.y() - 2);
+    return p;
+  };
+  Vector2f out = clamped(at);
+  for (int step = 1; step <= 12 && !placed.free({out, out + size}); ++step) {
+    const float dy = (step % 2 ? 1.0f : -1.0f) * static_cast<float>((step + 1) / 2) * (size.y() + 2);
+    out = clamped(at + Vector2f(0, dy));
+  }
+  placed.boxes.emplace_back(out, out + size);
+  return out;
+}
+
 // Text with a pale box behind it, so it reads over the mesh and the lines.
-void label(Canvas& canvas, Vector2f at, const std::string& text, const Vector3f& colour, int scale) {
-  const Vector2f size(static_cast<float>(text_width(text, scale) + 4),
-                      static_cast<float>(text_height(scale) + 2));
-  at.x() = std::clamp(at.x(), 2.0f, static_cast<float>(canvas.width) - size.x() - 2);
-  at.y() = std::clamp(at.y(), 2.0f, static_cast<float>(canvas.height) - size.y() - 2);
-  fill_rect(canvas, at, size, {1, 1, 1}, 0.8f);
+void draw_label(Canvas& canvas, const Vector2f& at, const std::string& text, const Vector3f& colour,
+                int scale) {
+  fill_rect(canvas, at, label_size(text, scale), {1, 1, 1}, 0.8f);
   draw_text(canvas, at + Vector2f(2, 2), text, colour, scale);
 }
 
@@ -129,8 +152,8 @@ void run_sheet(const SheetOptions& o) {
   for (std::size_t h = 0; h < character.handles.size(); ++h) {
     const auto& name = character.handles[h].name;
     handle_colour[h] = character.handles[h].anchor || preset.anchors_handle(name)
-                           ? kAnchor
-                           : kPalette[h % std::size(kPalette)];
+                           ? kAnchorColour
+                           : kHandlePalette[h % std::size(kHandlePalette)];
     for (int v : regions[h]) colour[static_cast<std::size_t>(v)] = handle_colour[h];
   }
   draw_mesh(canvas, mesh, proj, colour);
@@ -148,8 +171,25 @@ void run_sheet(const SheetOptions& o) {
               {0.35f, 0.35f, 0.40f}, 4);
   draw_disc(canvas, joint_px(index(Joint::Head)), 60 * fig_scale, {0.35f, 0.35f, 0.40f});
 
+  // Handle names go beside their handles: placed first, drawn last (over the lines).
+  Placed placed;
+  std::vector<std::string> handle_text(character.handles.size());
+  std::vector<Vector2f> handle_label(character.handles.size());
+  for (std::size_t h = 0; h < character.handles.size(); ++h) {
+    const Vector3f hp = proj(centroids.row(static_cast<Eigen::Index>(h)).transpose());
+    const auto& name = character.handles[h].name;
+    bool mapped = false;
+    for (const auto& m : preset.mappings) mapped = mapped || m.handle == name;
+    handle_text[h] = character.handles[h].anchor || preset.anchors_handle(name)
+                         ? name + " (anchor)"
+                         : mapped ? name : name + " (free)";
+    handle_label[h] = place(canvas, placed, {hp.x() + 8, hp.y() - 22}, label_size(handle_text[h], 2));
+  }
+
   // Which joints drive something: lines from each to its handles, with mask and scale.
   std::vector<bool> used(kJointCount, false);
+  std::vector<std::pair<Vector2f, std::size_t>> mask_labels;  // drawn after all the lines
+  std::vector<std::string> mask_text;
   for (const auto& m : preset.mappings) {
     const int h = character.handle_index(m.handle);
     const Vector3f hp = proj(centroids.row(h).transpose());
@@ -160,10 +200,13 @@ void run_sheet(const SheetOptions& o) {
       used[static_cast<std::size_t>(k)] = true;
       draw_line(canvas, joint_px(k), hpx, handle_colour[static_cast<std::size_t>(h)], 2.5f);
       const Vector2f mid = hpx + 0.3f * (joint_px(k) - hpx);
-      label(canvas, mid, fmt::format("{} {}", m.axes.str(), scale_text(m.scale)),
-            handle_colour[static_cast<std::size_t>(h)], 2);
+      mask_text.push_back(fmt::format("{} {}", m.axes.str(), scale_text(m.scale)));
+      mask_labels.emplace_back(place(canvas, placed, mid, label_size(mask_text.back(), 2)),
+                               static_cast<std::size_t>(h));
     }
   }
+  for (std::size_t i = 0; i < mask_labels.size(); ++i)
+    draw_label(canvas, mask_labels[i].first, mask_text[i], handle_colour[mask_labels[i].second], 2);
   for (int k = 0; k < kJointCount; ++k) {
     const bool u = used[static_cast<std::size_t>(k)];
     draw_disc(canvas, joint_px(k), u ? 7.0f : 5.0f, u ? kInk : Vector3f(0.55f, 0.55f, 0.6f));
@@ -178,13 +221,7 @@ void run_sheet(const SheetOptions& o) {
   for (std::size_t h = 0; h < character.handles.size(); ++h) {
     const Vector3f hp = proj(centroids.row(static_cast<Eigen::Index>(h)).transpose());
     draw_disc(canvas, {hp.x(), hp.y()}, 5, kInk);
-    const auto& name = character.handles[h].name;
-    bool mapped = false;
-    for (const auto& m : preset.mappings) mapped = mapped || m.handle == name;
-    const std::string text = character.handles[h].anchor || preset.anchors_handle(name)
-                                 ? name + " (anchor)"
-                                 : mapped ? name : name + " (free)";
-    label(canvas, {hp.x() + 8, hp.y() - 22}, text, handle_colour[h], 2);
+    draw_label(canvas, handle_label[h], handle_text[h], handle_colour[h], 2);
   }
 
   // Title and the preset's parameters.

@@ -20,6 +20,15 @@ struct Canvas {
 
 Canvas make_canvas(int width, int height, const Eigen::Vector3f& background);
 
+// The mapping sheet's colours (linear RGB): handle i of a character gets
+// kHandlePalette[i % size] (its region on the mesh, shaded; its lines and labels, flat), a fixed
+// anchor kAnchorColour. Here so that tests can look for them in the PNG.
+inline const Eigen::Vector3f kHandlePalette[] = {
+    {0.80f, 0.10f, 0.08f}, {0.05f, 0.35f, 0.85f}, {0.05f, 0.55f, 0.10f}, {0.85f, 0.45f, 0.00f},
+    {0.45f, 0.08f, 0.65f}, {0.00f, 0.55f, 0.55f}, {0.75f, 0.08f, 0.45f}, {0.50f, 0.45f, 0.00f},
+    {0.25f, 0.25f, 0.80f}, {0.60f, 0.25f, 0.10f}};
+inline const Eigen::Vector3f kAnchorColour{0.30f, 0.30f, 0.33f};
+
 // p: the corners (x, y pixels; z depth, larger = nearer); colour: per corner, interpolated.
 void draw_triangle(Canvas& canvas, const Eigen::Vector3f p[3], const Eigen::Vector3f colour[3]);
 

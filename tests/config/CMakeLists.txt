@@ -1,5 +1,6 @@
 # The configuration: every reader and validation diagnostic, handle regions, and `mimic check`
-# run as a tool (it needs the `mimic` binary; the shipped-config check bakes the sample caches).
+# run as a tool (it needs the `mimic` binary; the shipped-config check bakes the sample caches),
+# and `mimic sheet`'s PNG.
 add_library(mimic_config_test_support STATIC config_test_support.cpp)
 target_include_directories(mimic_config_test_support PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(mimic_config_test_support PRIVATE MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}")
@@ -20,4 +21,11 @@ if(TARGET mimic)
     DEPS mimic_config_test_support fmt::fmt
     LABELS "host;slow")
   add_dependencies(test_check_shipped mimic)
+  if(TARGET mimic_render)  # its PNG reader reads the sheet back
+    mimic_add_test(test_sheet_tool
+      SOURCES sheet_tool_test.cpp
+      DEPS mimic_config_test_support mimic_render Eigen3::Eigen
+      LABELS host)
+    add_dependencies(test_sheet_tool mimic)
+  endif()
 endif()
