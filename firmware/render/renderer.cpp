@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include <Eigen/LU>
 #include <GLES3/gl3.h>
 #include <fmt/format.h>
 
@@ -113,7 +114,7 @@ struct Renderer::State {
   std::size_t upload_bytes = 0;
 
   bool gl_ready = false;
-  GlProgram character_program, background_program, floor_program, darken_program, blend_program;
+  GlProgram character_program, backdrop_program, blend_program;
   GlVertexArray character_vao, blend_vao, empty_vao;
   // GPU path: rest, normal_buffer and slots feed the blend pass, which writes blended_buffer
   // (#V by 6 interleaved); CPU path: blended_buffer holds #V by 3 positions then #V by 3 normals.
@@ -151,10 +152,7 @@ void Renderer::State::init_gl() {
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   samples = std::min(options.samples, static_cast<int>(max_samples));
   if (samples <= 1) samples = 0;
-  background_program = link(shaders::background_vertex(), shaders::background_fragment(),
-                            "background");
-  floor_program = link(shaders::floor_vertex(), shaders::floor_fragment(), "floor");
-  darken_program = link(shaders::background_vertex(), shaders::darken_fragment(), "shadow");
+  backdrop_program = link(shaders::background_vertex(), shaders::backdrop_fragment(), "backdrop");
   empty_vao = make_vertex_array();
   gl_ready = true;
   log::debug("renderer: {} on {}, {}x multisampling", version,
@@ -183,7 +181,7 @@ void Renderer::State::upload_character() {
                gpu ? GL_DYNAMIC_COPY : GL_STREAM_DRAW);
   if (gpu) {
     // The blend pass: rest attributes and slots in, blended positions and normals out.
-    blend_program = link(shaders::blend_vertex(groups), shaders::darken_fragment(), "blend",
+    blend_program = link(shaders::blend_vertex(groups), shaders::null_fragment(), "blend",
                          {"tf_position", "tf_normal"});
     blend_vao = make_vertex_array();
     glBindVertexArray(blend_vao.get());
@@ -324,35 +322,28 @@ void Renderer::State::draw_frame() {
   glDepthMask(GL_TRUE);
   glClearColor(0.0f, 0.0f, 0.0f, 0.0f);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glBindVertexArray(empty_vao.get());
 
-  // Background, then the floor blended over it (rgb only: alpha holds the shadow next).
-  glUseProgram(background_program.get());
-  set(background_program.get(), "u_top", look.background_top);
-  set(background_program.get(), "u_bottom", look.background_bottom);
-  glDrawArrays(GL_TRIANGLES, 0, 3);
+  // The shadow first: the body flattened onto the floor, its darkness kept in alpha with MAX
+  // blending so overlapping triangles do not darken twice.
   glEnable(GL_BLEND);
-  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glUseProgram(floor_program.get());
-  set(floor_program.get(), "u_view_projection", Eigen::Matrix4f(framing.projection * framing.view));
-  set(floor_program.get(), "u_size", 8.0f * framing.extent.y());
-  set(floor_program.get(), "u_floor", look.floor);
-  set(floor_program.get(), "u_height", framing.extent.y());
-  glUniform2f(glGetUniformLocation(floor_program.get(), "u_footprint"), framing.extent.x(),
-              framing.extent.z());
-  glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
-
-  // The shadow: the body flattened onto the floor, its darkness kept in alpha with MAX blending
-  // so overlapping triangles do not darken twice; then one pass multiplies the floor by it.
   glColorMask(GL_FALSE, GL_FALSE, GL_FALSE, GL_TRUE);
   glBlendEquation(GL_MAX);
   draw_character(true);
   glBlendEquation(GL_FUNC_ADD);
+
+  // The backdrop (gradient and floor) in one full-screen pass, multiplied by 1 - shadow (rgb only).
   glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_FALSE);
-  glBlendFunc(GL_ZERO, GL_ONE_MINUS_DST_ALPHA);
+  glBlendFunc(GL_ONE_MINUS_DST_ALPHA, GL_ZERO);
+  const GLuint b = backdrop_program.get();
+  glUseProgram(b);
+  set(b, "u_top", look.background_top);
+  set(b, "u_bottom", look.background_bottom);
+  set(b, "u_floor", look.floor);
+  set(b, "u_height", framing.extent.y());
+  set(b, "u_eye", framing.eye);
+  set(b, "u_inverse_view_projection", Eigen::Matrix4f((framing.projection * framing.view).inverse()));
+  glUniform2f(glGetUniformLocation(b, "u_footprint"), framing.extent.x(), framing.extent.z());
   glBindVertexArray(empty_vao.get());
-  glUseProgram(darken_program.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
   glDisable(GL_BLEND);
 

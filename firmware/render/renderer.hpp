@@ -7,9 +7,9 @@
 // both the shadow and the lit pass draw (so the blend runs once a frame, not once a pass). BlendPath::cpu is the fallback: blend on the
 // CPU (deform::blend_vertices), recompute normals, upload #V by 6 floats a frame.
 //
-// Passes: background gradient, floor with a soft contact shade, the character flattened onto the
-// floor as its shadow, the character lit; all into a multisampled framebuffer resolved into the
-// surface's target.
+// Passes: the character flattened onto the floor as its shadow (into alpha), the backdrop (a
+// gradient and a floor with a soft contact shade, darkened by that shadow) in one full-screen
+// pass, the character lit; all into a multisampled framebuffer resolved into the surface's target.
 #include <cstdint>
 #include <memory>
 #include <span>

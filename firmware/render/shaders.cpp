@@ -151,55 +151,40 @@ void main() {
 )";
 }
 
-std::string background_fragment() {
-  // A vertical gradient, lighter towards the floor, with a faint vignette.
+std::string backdrop_fragment() {
+  // One full-screen pass: a vertical gradient, lighter towards the floor, with a faint vignette;
+  // where the pixel's view ray meets the floor (y = 0), the floor, fading into the gradient with
+  // distance, with a soft elliptical contact shade under the character (the projected shadow
+  // adds the pose's own shape through the blending, see draw_frame).
   return std::string(kHeader) + R"(
 in vec2 v_uv;
 uniform vec3 u_top;
 uniform vec3 u_bottom;
+uniform vec3 u_floor;
+uniform vec2 u_footprint;           // half extents of the character on the floor, x and z
+uniform float u_height;             // character height, world units
+uniform vec3 u_eye;                 // world
+uniform mat4 u_inverse_view_projection;
 out vec4 o_colour;
 void main() {
   vec3 c = mix(u_bottom, u_top, smoothstep(0.0, 1.0, v_uv.y));
   vec2 d = v_uv - 0.5;
   c *= 1.0 - 0.18 * dot(d, d);
-  o_colour = vec4(c, 0.0);
+  vec4 far = u_inverse_view_projection * vec4(2.0 * v_uv - 1.0, 1.0, 1.0);
+  vec3 ray = far.xyz / far.w - u_eye;
+  if (ray.y < 0.0) {
+    vec2 on_floor = u_eye.xz - ray.xz * (u_eye.y / ray.y);
+    float fade = 1.0 - smoothstep(0.6, 2.2, length(on_floor) / u_height);
+    vec2 e = on_floor / max(u_footprint * 1.25, vec2(1e-6));
+    float contact = 0.30 * exp(-1.6 * dot(e, e));
+    c = mix(c, u_floor * (1.0 - contact), fade);
+  }
+  o_colour = vec4(c, 1.0);
 }
 )";
 }
 
-std::string floor_vertex() {
-  return std::string(kHeader) + R"(
-uniform mat4 u_view_projection;
-uniform float u_size;  // half side of the floor square, world units
-out vec2 v_floor;      // world x, z
-void main() {
-  vec2 corner = vec2((gl_VertexID & 1) == 1 ? 1.0 : -1.0, (gl_VertexID & 2) == 2 ? 1.0 : -1.0);
-  v_floor = corner * u_size;
-  gl_Position = u_view_projection * vec4(v_floor.x, 0.0, v_floor.y, 1.0);
-}
-)";
-}
-
-std::string floor_fragment() {
-  // The floor fades into the background with distance; under the character a soft elliptical
-  // contact shade (the projected shadow adds the pose's own shape on top).
-  return std::string(kHeader) + R"(
-in vec2 v_floor;
-uniform vec3 u_floor;
-uniform vec2 u_footprint;  // half extents of the character on the floor, x and z
-uniform float u_height;
-out vec4 o_colour;
-void main() {
-  float r = length(v_floor) / u_height;
-  float fade = 1.0 - smoothstep(0.6, 2.2, r);
-  vec2 e = v_floor / max(u_footprint * 1.25, vec2(1e-6));
-  float contact = 0.30 * exp(-1.6 * dot(e, e));
-  o_colour = vec4(u_floor * (1.0 - contact), fade);
-}
-)";
-}
-
-std::string darken_fragment() {
+std::string null_fragment() {
   return std::string(kHeader) + R"(
 out vec4 o_colour;
 void main() { o_colour = vec4(0.0); }

@@ -1,7 +1,7 @@
 #pragma once
-// GLSL ES 3.00 sources of the renderer's passes (shaders.cpp): background gradient, floor with a
-// soft contact shade, the GPU blend (transform feedback), the character (blended positions; also drawn flattened to
-// the floor as its shadow), and the shadow darkening pass.
+// GLSL ES 3.00 sources of the renderer's passes (shaders.cpp): the GPU blend (transform
+// feedback), the character (blended positions; also drawn flattened to the floor as its shadow),
+// and the backdrop (background gradient and floor with a soft contact shade, in one pass).
 #include <string>
 
 namespace mimic::render::shaders {
@@ -14,9 +14,7 @@ std::string character_vertex();
 std::string character_fragment();
 
 std::string background_vertex();  // a full-screen triangle
-std::string background_fragment();
-std::string floor_vertex();
-std::string floor_fragment();
-std::string darken_fragment();  // with background_vertex
+std::string backdrop_fragment();  // gradient and floor, with background_vertex
+std::string null_fragment();      // for the blend pass, which rasterizes nothing
 
 }  // namespace mimic::render::shaders
