@@ -1,5 +1,8 @@
 #include "firmware/geometry/import.hpp"
 
+#include <algorithm>
+#include <cctype>
+#include <string>
 #include <vector>
 
 #include <assimp/Importer.hpp>
@@ -9,6 +12,7 @@
 
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
+#include "firmware/geometry/mesh_io.hpp"
 
 namespace mimic::geometry {
 namespace {
@@ -42,19 +46,28 @@ ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptio
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec))
     throw error_at(where, "cannot read the mesh: no such file");
-  Assimp::Importer importer;
-  // Keep assimp from dropping anything itself: we weld, clean and check ourselves so that every
-  // refusal names the problem.
-  const aiScene* scene = importer.ReadFile(where, aiProcess_Triangulate | aiProcess_SortByPType);
-  if (!scene || !scene->mRootNode)
-    throw error_at(where, fmt::format("cannot read the mesh: {}", importer.GetErrorString()));
-  std::vector<double> V;
-  std::vector<int> F;
-  collect(*scene, *scene->mRootNode, aiMatrix4x4(), V, F);
-  if (F.empty()) throw error_at(where, "the file holds no triangles");
   ImportResult result;
-  result.mesh.V = Eigen::Map<const Vertices>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);
-  result.mesh.F = Eigen::Map<const Faces>(F.data(), static_cast<Eigen::Index>(F.size() / 3), 3);
+  std::string ext = path.extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".off") {
+    // Our own indexed reader (file:line diagnostics): assimp's OFF loader un-indexes every face,
+    // which then costs a weld of 3 #F vertices (most of a 100k-vertex bake's import).
+    result.mesh = read_off(path);
+    if (result.mesh.face_count() == 0) throw error_at(where, "the file holds no triangles");
+  } else {
+    Assimp::Importer importer;
+    // Keep assimp from dropping anything itself: we weld, clean and check ourselves so that every
+    // refusal names the problem.
+    const aiScene* scene = importer.ReadFile(where, aiProcess_Triangulate | aiProcess_SortByPType);
+    if (!scene || !scene->mRootNode)
+      throw error_at(where, fmt::format("cannot read the mesh: {}", importer.GetErrorString()));
+    std::vector<double> V;
+    std::vector<int> F;
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), V, F);
+    if (F.empty()) throw error_at(where, "the file holds no triangles");
+    result.mesh.V = Eigen::Map<const Vertices>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);
+    result.mesh.F = Eigen::Map<const Faces>(F.data(), static_cast<Eigen::Index>(F.size() / 3), 3);
+  }
   result.clean = clean_mesh(result.mesh);
   if (result.clean.welded || result.clean.degenerate_faces || result.clean.unreferenced)
     log::debug("{}: welded {} vertices, dropped {} collapsed faces and {} unused vertices", where,

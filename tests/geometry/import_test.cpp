@@ -113,3 +113,14 @@ TEST(Import, RefusesUnreadableFiles) {
   EXPECT_THAT(e, HasSubstr("empty.obj: "));
   EXPECT_THAT(e, ::testing::AnyOf(HasSubstr("no triangles"), HasSubstr("cannot read")));
 }
+
+TEST(Import, OffFilesKeepTheirIndexingAndReportTheLine) {
+  // OFF goes through our indexed reader: no duplicate vertices to weld, file:line diagnostics.
+  const auto r = mimic::geometry::import_mesh(write("tetra-indexed.off", kTetraOff));
+  EXPECT_EQ(r.mesh.vertex_count(), 4);
+  EXPECT_EQ(r.mesh.face_count(), 4);
+  EXPECT_EQ(r.clean.welded, 0);
+  const auto bad = write("bad-index.off", "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n"
+                                          "3 0 1 2\n3 0 3 1\n3 0 2 9\n3 1 3 2\n");
+  EXPECT_THAT(import_error(bad), HasSubstr("bad-index.off:"));
+}
