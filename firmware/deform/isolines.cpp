@@ -22,10 +22,52 @@ struct Seed {
 };
 
 // Multi-source Dijkstra restricted to edges inside one band; labels #V, -1 where unreached.
+// A band component (vertices of one band connected inside it) whose seeds all carry one label
+// takes that label without the Dijkstra (most do: one loop per isoline in that part of the
+// mesh); only components seeded by several loops run it, which gives the same labels as running
+// it everywhere, since it never crosses from one component to another.
 Eigen::VectorXi propagate(const geometry::TriMesh& mesh, const geometry::VertexAdjacency& adj,
-                          const Eigen::VectorXi& band, std::vector<Seed> seeds) {
+                          const Eigen::VectorXi& band, std::vector<Seed> all_seeds) {
   const int n = mesh.vertex_count();
   Eigen::VectorXi label = Eigen::VectorXi::Constant(n, -1);
+  std::vector<int> component(static_cast<std::size_t>(n), -1);
+  std::vector<int> stack;
+  int components = 0;
+  for (int v0 = 0; v0 < n; ++v0) {
+    if (component[static_cast<std::size_t>(v0)] >= 0) continue;
+    component[static_cast<std::size_t>(v0)] = components;
+    stack.push_back(v0);
+    while (!stack.empty()) {
+      const int v = stack.back();
+      stack.pop_back();
+      for (int k = adj.offsets[v]; k < adj.offsets[v + 1]; ++k) {
+        const int w = adj.neighbors[k];
+        if (band(w) != band(v) || component[static_cast<std::size_t>(w)] >= 0) continue;
+        component[static_cast<std::size_t>(w)] = components;
+        stack.push_back(w);
+      }
+    }
+    ++components;
+  }
+  constexpr int kNone = -1, kSeveral = -2;
+  std::vector<int> only(static_cast<std::size_t>(components), kNone);
+  for (const Seed& s : all_seeds) {
+    int& o = only[static_cast<std::size_t>(component[static_cast<std::size_t>(s.vertex)])];
+    if (o == kNone) {
+      o = s.label;
+    } else if (o != s.label) {
+      o = kSeveral;
+    }
+  }
+  for (int v = 0; v < n; ++v) {
+    const int o = only[static_cast<std::size_t>(component[static_cast<std::size_t>(v)])];
+    if (o >= 0) label(v) = o;
+  }
+  std::vector<Seed> seeds;
+  for (const Seed& s : all_seeds) {
+    if (only[static_cast<std::size_t>(component[static_cast<std::size_t>(s.vertex)])] == kSeveral)
+      seeds.push_back(s);
+  }
   std::vector<double> best(n, std::numeric_limits<double>::infinity());
   std::priority_queue<Seed, std::vector<Seed>, std::greater<>> queue(std::greater<>{}, std::move(seeds));
   while (!queue.empty()) {
