@@ -7,7 +7,9 @@
 
 #include <random>
 
+#include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
+#include "firmware/config/validate.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/blend.hpp"
 #include "firmware/deform/cache.hpp"
@@ -176,6 +178,92 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   for (int h = 0; h < 3; ++h)
     EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(),
               1e-3 * diagonal);
+}
+
+// The shipped cow with the paper's Pegasus preset (configs/): head <- left hand, tail <- right
+// hand (masked to x and y), feet <- feet, on a cache baked here from the build tree's samples.
+TEST(EndToEndShipped, CowPegasusFollowsTheHands) {
+  const fs::path samples(MIMIC_SAMPLES_DIR);
+  if (!fs::exists(samples / "meshes" / "cow.off"))
+    GTEST_SKIP() << "no sample meshes in " << samples << " (build the `samples` target)";
+  const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion" / "cow-e2e";
+  fs::create_directories(dir);
+  config::LoadOptions options;
+  options.variables["MIMIC_SAMPLES"] = samples.string();
+  options.variables["MIMIC_CACHE"] = dir.string();
+  const config::Character character =
+      config::load_character(fs::path(MIMIC_SOURCE_DIR) / "configs" / "characters" / "cow.toml", options);
+  const config::Preset preset = config::load_preset_named(character, "pegasus", options);
+  {
+    const geometry::TriMesh raw = config::read_rest_mesh(character.mesh);
+    deform::bake(raw, {}, deform::source_hash(character.mesh, deform::bake_params({})), character.cache);
+  }
+  deform::CacheOpenOptions open;
+  open.source_mesh = character.mesh;
+  const auto cache = deform::CharacterCache::open(character.cache, open);
+  const geometry::TriMesh mesh = deform::cache_mesh(cache);
+  const auto regions = config::resolve_handle_regions(character, mesh);
+  const auto rest = config::region_centroids(mesh, regions);
+  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  Motion motion = make_motion(character, preset, rest, lo, hi);
+  ASSERT_EQ(motion.setup.handles.size(), 6u);  // all six mapped
+  auto solver = deform::make_solver("paper", cache);
+  std::vector<deform::Handle> handles;
+  for (int h : motion.setup.handles) handles.push_back({regions[static_cast<std::size_t>(h)]});
+  solver->set_handles(handles);
+  std::vector<float> T = deform::identity_transforms(cache.transform_count());
+  std::vector<float> X(static_cast<std::size_t>(cache.vertex_count()) * 3);
+
+  // The expected model move of a camera move d: R^T diag(w) P (mask .* d) / u (retarget.hpp),
+  // not mirrored: P = diag(-1, 1, -1); w the view extent of the rest bbox; u = 1750 mm.
+  const Eigen::Matrix3d R = character.display.rotation;
+  Eigen::Vector3d vmin = Eigen::Vector3d::Constant(1e300), vmax = -vmin;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
+                                 (c & 4) ? hi.z() : lo.z());
+    vmin = vmin.cwiseMin(R * corner);
+    vmax = vmax.cwiseMax(R * corner);
+  }
+  Eigen::Vector3d w = vmax - vmin;
+  w.z() = 0.5 * (w.x() + w.y());
+  auto expected = [&](Eigen::Vector3d d) -> Eigen::RowVector3d {
+    d.z() = 0;  // the preset masks head and tail to "xy"
+    return (R.transpose() * w.asDiagonal() * Eigen::Vector3d(-d.x(), d.y(), -d.z()) / 1750.0)
+        .transpose();
+  };
+  const int head = character.handle_index("head"), tail = character.handle_index("tail");
+
+  std::mt19937 rng(11);
+  std::normal_distribution<double> jitter(0.0, 3.0);
+  double t = 0;
+  for (int frame = 0; frame < 60; ++frame, t += 1.0 / 30) {
+    Skeleton s = standing();
+    s.position.row(index(Joint::HandLeft)) += left_at(t);
+    s.position.row(index(Joint::HandRight)) += right_at(t);
+    for (int k = 0; k < kJointCount; ++k)
+      for (int c = 0; c < 3; ++c) s.position(k, c) += jitter(rng);
+    solver->solve(motion_step(motion, s, t), T);
+  }
+  deform::blend_vertices(cache.skin(), T, X);
+  const Eigen::MatrixXd Xp = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+                                 X.data(), cache.vertex_count(), 3)
+                                 .cast<double>();
+  const double diagonal = (hi - lo).norm();
+  for (const auto& [h, truth] : {std::pair{head, kLeftMove}, std::pair{tail, kRightMove}}) {
+    const Eigen::RowVector3d want = expected(truth.transpose());
+    const Eigen::RowVector3d moved = centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
+    ASSERT_GT(want.norm(), 0.03 * diagonal);  // a move worth measuring
+    ::testing::Test::RecordProperty(character.handles[static_cast<std::size_t>(h)].name + "_error",
+                                    std::to_string((moved - want).norm() / want.norm()));
+    EXPECT_LT((moved - want).norm(), 0.2 * want.norm())
+        << character.handles[static_cast<std::size_t>(h)].name << " moved " << moved << " for " << want;
+  }
+  for (const char* foot : {"front_left_foot", "front_right_foot", "hind_left_foot", "hind_right_foot"}) {
+    const int h = character.handle_index(foot);
+    EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(), 0.02 * diagonal)
+        << foot << " follows a foot that stood still";
+  }
+  fs::remove_all(dir);
 }
 
 }  // namespace
