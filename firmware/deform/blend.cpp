@@ -22,25 +22,42 @@ typedef float Lanes8 __attribute__((vector_size(32)));
 typedef float Lanes4 __attribute__((vector_size(16)));
 
 // x_v = (sum_k w_k A_k) [rest_v; 1]: blend the K 3x4 transforms first (rows 0-1 in 8 lanes, row 2
-// in 4), then apply the blended transform once. Memory-bound at large #V: 108 bytes a vertex.
+// in 4), then apply the blended transform once. Two accumulator pairs (even and odd slots) halve
+// the chain of dependent adds, which otherwise bounds the loop (one add latency per slot).
 MIMIC_BLEND_CLONES
 void blend_kernel(int vertex_count, int slots, const float* __restrict rest,
                   const std::uint16_t* __restrict index, const float* __restrict weight,
                   const float* __restrict transforms, float* __restrict out) {
+  auto load = [&](int slot_index, Lanes8& r01, Lanes4& r2) {
+    const float* t = transforms + static_cast<std::ptrdiff_t>(slot_index) * kTransformFloats;
+    std::memcpy(&r01, t, sizeof r01);  // unaligned loads
+    std::memcpy(&r2, t + 8, sizeof r2);
+  };
   for (int v = 0; v < vertex_count; ++v) {
-    Lanes8 a01 = {};
-    Lanes4 a2 = {};
+    Lanes8 a01 = {}, b01 = {};
+    Lanes4 a2 = {}, b2 = {};
     const std::uint16_t* idx = index + static_cast<std::ptrdiff_t>(v) * slots;
     const float* w = weight + static_cast<std::ptrdiff_t>(v) * slots;
-    for (int k = 0; k < slots; ++k) {
-      const float* t = transforms + static_cast<std::ptrdiff_t>(idx[k]) * kTransformFloats;
+    int k = 0;
+    for (; k + 1 < slots; k += 2) {
+      Lanes8 r01, s01;
+      Lanes4 r2, s2;
+      load(idx[k], r01, r2);
+      load(idx[k + 1], s01, s2);
+      a01 += w[k] * r01;
+      a2 += w[k] * r2;
+      b01 += w[k + 1] * s01;
+      b2 += w[k + 1] * s2;
+    }
+    if (k < slots) {
       Lanes8 r01;
       Lanes4 r2;
-      std::memcpy(&r01, t, sizeof r01);  // unaligned loads
-      std::memcpy(&r2, t + 8, sizeof r2);
+      load(idx[k], r01, r2);
       a01 += w[k] * r01;
       a2 += w[k] * r2;
     }
+    a01 += b01;
+    a2 += b2;
     const float x = rest[3 * v], y = rest[3 * v + 1], z = rest[3 * v + 2];
     out[3 * v + 0] = a01[0] * x + a01[1] * y + a01[2] * z + a01[3];
     out[3 * v + 1] = a01[4] * x + a01[5] * y + a01[6] * z + a01[7];
