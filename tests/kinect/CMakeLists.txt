@@ -7,12 +7,17 @@ if(NOT EXISTS ${fakenect_dir}/libfreenect.so)
   return()
 endif()
 add_executable(test_kinect kinect_fakenect_test.cpp)
-target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture GTest::gtest GTest::gtest_main
-  GTest::gmock mimic_warnings)
+target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture mimic_simulate mimic_geometry GTest::gtest
+  GTest::gtest_main GTest::gmock mimic_warnings)
+# The simulated dumps need man.off; `mimic record` runs as the installer would run it.
+if(TARGET mimic)
+  add_dependencies(test_kinect mimic)
+endif()
 target_include_directories(test_kinect PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_kinect PRIVATE
   MIMIC_SHARED_DATA_DIR="${MIMIC_SHARED_DATA_DIR}"
   MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"
+  MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}"
   MIMIC_FAKENECT_LIBRARY_DIR="${fakenect_dir}")
 gtest_discover_tests(test_kinect DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS "host" TIMEOUT 120

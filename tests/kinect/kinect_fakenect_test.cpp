@@ -3,6 +3,7 @@
 #include "platform/kinect/kinect_source.hpp"
 
 #include <dlfcn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
@@ -17,6 +18,8 @@
 #include "firmware/capture/record.hpp"
 #include "firmware/capture/sensor_model.hpp"
 #include "firmware/core/atomic_file.hpp"
+#include "firmware/geometry/mesh_io.hpp"
+#include "firmware/simulate/kinect_simulator.hpp"
 
 namespace mimic::kinect {
 namespace {
@@ -25,6 +28,25 @@ using capture::SourceEvent;
 using namespace std::chrono_literals;
 
 fs::path openiss() { return fs::path(MIMIC_SHARED_DATA_DIR) / "kinect/openiss-standing"; }
+
+// A simulated recording (man.off driven by CMU 01_01, clutter, sensor tilted down 8 degrees).
+void simulate_dump(const fs::path& dir, int frames) {
+  const simulate::BvhClip clip = simulate::read_bvh("/usr/share/assimp/models/BVH/01_01.bvh");
+  const geometry::TriMesh body = geometry::read_off(fs::path(MIMIC_SAMPLES_DIR) / "meshes/man.off");
+  simulate::SceneOptions o;
+  o.clutter = true;
+  o.tilt_deg = -8;
+  o.camera_height_m = 1.2;
+  simulate::KinectSimulator sim(clip, body, o);
+  ASSERT_EQ(simulate::write_simulation(sim, dir, frames, false), frames);
+}
+
+std::vector<std::string> depth_files(const fs::path& dir) {
+  std::vector<std::string> out;
+  for (const auto& e : capture::read_dump_index(dir).entries)
+    if (e.type == 'd') out.push_back(read_file(dir / e.file));
+  return out;
+}
 
 // Fails (not skips) when the test runs against the real libfreenect: ctest sets the library path.
 void expect_fakenect() {
@@ -115,6 +137,36 @@ TEST_F(FakenectTest, WrittenDumpArrivesCompleteWithItsAccelerometer) {
   }
   w.finish();
   expect_complete_replay(tmp_ / "dump", 20s, -24);
+}
+
+TEST_F(FakenectTest, SimulatedDumpArrivesComplete) {
+  expect_fakenect();
+  simulate_dump(tmp_ / "sim", 45);
+  expect_complete_replay(tmp_ / "sim", 30s, -16);
+}
+
+// The real `mimic record`, run under /usr/bin/fakenect as an installer would, on a simulated dump
+// and on openiss-standing: the depth files it writes are the originals byte for byte.
+TEST_F(FakenectTest, MimicRecordUnderFakenectWritesBackByteIdenticalDepthFiles) {
+  expect_fakenect();
+  const fs::path mimic = fs::path(MIMIC_BINARY_DIR) / "firmware/tools/mimic";
+  ASSERT_TRUE(fs::exists(mimic)) << mimic;
+  simulate_dump(tmp_ / "sim", 20);
+  std::vector<fs::path> dumps = {tmp_ / "sim"};
+  if (fs::exists(openiss() / "INDEX.txt")) dumps.push_back(openiss());
+  for (const fs::path& dump : dumps) {
+    const fs::path out = tmp_ / ("again-" + dump.filename().string());
+    const std::string cmd = "timeout 60 /usr/bin/fakenect '" + dump.string() + "' '" + mimic.string() +
+                            "' record '" + out.string() + "' > '" + (tmp_ / "record.log").string() + "' 2>&1";
+    const int status = std::system(cmd.c_str());
+    ASSERT_TRUE(WIFEXITED(status)) << cmd;
+    ASSERT_EQ(WEXITSTATUS(status), 0) << cmd << "\n" << read_file(tmp_ / "record.log");
+    EXPECT_THAT(read_file(tmp_ / "record.log"), ::testing::HasSubstr("(lost"));
+    const auto a = depth_files(dump), b = depth_files(out);
+    ASSERT_EQ(a.size(), b.size()) << dump;
+    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << dump << ": depth file " << k;
+    capture::validate_dump(out);
+  }
 }
 
 TEST_F(FakenectTest, EndOfDumpIsALostDeviceRetriedWithoutHangOrCrash) {

@@ -1,0 +1,360 @@
+#include "firmware/simulate/body_rig.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <queue>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+
+#include "firmware/core/error.hpp"
+
+namespace mimic::simulate {
+namespace {
+
+using geometry::Vertices;
+using Vec3 = Eigen::Vector3d;
+
+// Anthropometric heights as fractions of stature (Drillis & Contini 1966).
+constexpr double kShoulderHeight = 0.818, kHipHeight = 0.51, kHipCenterHeight = 0.53,
+                 kKneeHeight = 0.285, kAnkleHeight = 0.045, kHeadHeight = 0.935;
+// Arm segment lengths (upper arm, forearm, to the Kinect hand point) as fractions of stature.
+constexpr double kUpperArm = 0.186, kForearm = 0.146, kHandPoint = 0.05, kHandLength = 0.108;
+
+// Rotates/reflects the mesh into the canonical frame and scales it to the height.
+Vertices canonical_vertices(const geometry::TriMesh& mesh, double height_mm) {
+  const Vec3 lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
+  const Vec3 ext = hi - lo;
+  int up = 0;
+  ext.maxCoeff(&up);
+  int a = (up + 1) % 3, b = (up + 2) % 3;
+  const int lateral = ext[a] >= ext[b] ? a : b, forward = ext[a] >= ext[b] ? b : a;
+  const double s = height_mm / ext[up];
+  Vertices V(mesh.V.rows(), 3);
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    V(i, 0) = (mesh.V(i, lateral) - 0.5 * (lo[lateral] + hi[lateral])) * s;
+    V(i, 1) = (mesh.V(i, up) - lo[up]) * s;
+    V(i, 2) = (mesh.V(i, forward) - 0.5 * (lo[forward] + hi[forward])) * s;
+  }
+  // Facing: toes stick out forward of the ankles.
+  double toe = 0, ankle = 0;
+  int nt = 0, na = 0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const double h = V(i, 1) / height_mm;
+    if (h < 0.02) toe += V(i, 2), ++nt;
+    else if (h > 0.05 && h < 0.1) ankle += V(i, 2), ++na;
+  }
+  const bool flip = nt > 0 && na > 0 && toe / nt < ankle / na;
+  if (flip) V.col(2) *= -1;
+  // Centre x on the head (the bounding box is lopsided when the arms or legs are).
+  double head_x = 0;
+  int nh = 0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (V(i, 1) > 0.92 * height_mm) head_x += V(i, 0), ++nh;
+  if (nh > 0) V.col(0).array() -= head_x / nh;
+  // Keep a proper rotation (no mirror image): the swap of axes and the flip decide the sign of x.
+  Eigen::Matrix3d M = Eigen::Matrix3d::Zero();
+  M(0, lateral) = 1;
+  M(1, up) = 1;
+  M(2, forward) = flip ? -1 : 1;
+  if (M.determinant() < 0) V.col(0) *= -1;
+  return V;
+}
+
+// Surface distances from one vertex along the mesh's edges (Dijkstra), and each vertex's
+// predecessor on its shortest path.
+struct Geodesic {
+  std::vector<double> distance;
+  std::vector<int> previous;
+};
+
+Geodesic geodesic_from(const Vertices& V, const geometry::Faces& F, int source) {
+  const auto n = static_cast<std::size_t>(V.rows());
+  std::vector<std::vector<int>> adjacent(n);
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      adjacent[F(f, k)].push_back(F(f, (k + 1) % 3));
+      adjacent[F(f, (k + 1) % 3)].push_back(F(f, k));
+    }
+  Geodesic g{std::vector<double>(n, 1e300), std::vector<int>(n, -1)};
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
+  g.distance[source] = 0;
+  queue.push({0.0, source});
+  while (!queue.empty()) {
+    const auto [d, i] = queue.top();
+    queue.pop();
+    if (d > g.distance[i]) continue;
+    for (const int j : adjacent[i]) {
+      const double dj = d + (V.row(i) - V.row(j)).norm();
+      if (dj < g.distance[j]) g.distance[j] = dj, g.previous[j] = i, queue.push({dj, j});
+    }
+  }
+  return g;
+}
+
+// Centroid of the vertices inside a sphere (the point moves towards the middle of a limb); with
+// `g`, only vertices whose surface distance is within `radius` of `g_near` (the same limb).
+Vec3 local_centroid(const Vertices& V, Vec3 p, double radius, int iterations, double side = 0,
+                    const std::vector<double>* g = nullptr, double g_near = 0) {
+  for (int it = 0; it < iterations; ++it) {
+    Vec3 sum = Vec3::Zero();
+    int n = 0;
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const Vec3 v = V.row(i);
+      if (side != 0 && v.x() * side <= 0) continue;
+      if (g && std::abs((*g)[i] - g_near) > radius) continue;
+      if ((v - p).squaredNorm() < radius * radius) sum += v, ++n;
+    }
+    if (n == 0) break;
+    p = sum / n;
+  }
+  return p;
+}
+
+// Centroid of a horizontal band of one side (side +1 left, -1 right) within |x| < max_x.
+Vec3 band_centroid(const Vertices& V, double y, double half, double side, double max_x) {
+  Vec3 sum = Vec3::Zero();
+  int n = 0;
+  for (Eigen::Index i = 0; i < V.rows(); ++i) {
+    const Vec3 v = V.row(i);
+    if (std::abs(v.y() - y) > half || v.x() * side <= 0 || std::abs(v.x()) > max_x) continue;
+    sum += v, ++n;
+  }
+  if (n == 0) return {side * 0.05 * max_x, y, 0};
+  return sum / n;
+}
+
+// The joints from landmarks: legs and torso at anthropometric heights; each arm along the surface
+// path from its fingertip (the vertex of that side farthest from the pelvis over the surface, so a
+// spread leg or a hand resting on the hip cannot be mistaken for it) at the segment lengths.
+KinectJoints place_joints(const Vertices& V, double H, const Geodesic& G) {
+  KinectJoints J;
+  auto set = [&](Joint j, const Vec3& p) { J.row(index(j)) = p.transpose(); };
+  const double torso_x = 0.13 * H;
+  for (double side : {1.0, -1.0}) {
+    const bool left = side > 0;
+    const Vec3 hip = band_centroid(V, kHipHeight * H, 0.01 * H, side, torso_x);
+    const Vec3 knee = band_centroid(V, kKneeHeight * H, 0.01 * H, side, 0.2 * H);
+    const Vec3 ankle = band_centroid(V, kAnkleHeight * H, 0.01 * H, side, 0.2 * H);
+    Vec3 foot = Vec3::Zero();
+    int nf = 0;
+    for (Eigen::Index i = 0; i < V.rows(); ++i) {
+      const Vec3 v = V.row(i);
+      if (v.y() < 0.03 * H && v.x() * side > 0 && v.z() > ankle.z()) foot += v, ++nf;
+    }
+    foot = nf ? Vec3(foot / nf) : Vec3(ankle + Vec3(0, 0, 0.05 * H));
+    foot.y() = std::max(foot.y(), 0.02 * H);
+    int tip = -1;
+    for (Eigen::Index i = 0; i < V.rows(); ++i)
+      if (V(i, 0) * side > 0 && V(i, 1) > kKneeHeight * H && G.distance[i] < 1e299 &&
+          (tip < 0 || G.distance[i] > G.distance[tip]))
+        tip = static_cast<int>(i);
+    if (tip < 0) throw Error("body mesh: no arm found on the " + std::string(left ? "left" : "right"));
+    // The point of the fingertip's surface path `length` back from the tip, moved inside the limb.
+    auto on_arm = [&](double length) {
+      int i = tip;
+      while (G.previous[i] >= 0 && G.distance[tip] - G.distance[i] < length) i = G.previous[i];
+      return local_centroid(V, V.row(i).transpose(), 0.04 * H, 2, side, &G.distance, G.distance[i]);
+    };
+    Vec3 shoulder(side * 0.105 * H, kShoulderHeight * H, 0);
+    shoulder.z() = band_centroid(V, kShoulderHeight * H, 0.01 * H, side, torso_x).z();
+    shoulder = local_centroid(V, shoulder, 0.05 * H, 2, side);
+    set(left ? Joint::HipLeft : Joint::HipRight, hip);
+    set(left ? Joint::KneeLeft : Joint::KneeRight, knee);
+    set(left ? Joint::AnkleLeft : Joint::AnkleRight, ankle);
+    set(left ? Joint::FootLeft : Joint::FootRight, foot);
+    set(left ? Joint::ShoulderLeft : Joint::ShoulderRight, shoulder);
+    set(left ? Joint::ElbowLeft : Joint::ElbowRight, on_arm((kHandLength + kForearm) * H));
+    set(left ? Joint::WristLeft : Joint::WristRight, on_arm(kHandLength * H));
+    set(left ? Joint::HandLeft : Joint::HandRight, on_arm((kHandLength - kHandPoint) * H));
+  }
+  const double torso_z = 0.5 * (band_centroid(V, kHipCenterHeight * H, 0.01 * H, 1, torso_x).z() +
+                                band_centroid(V, kHipCenterHeight * H, 0.01 * H, -1, torso_x).z());
+  const double chest_z = 0.5 * (J(index(Joint::ShoulderLeft), 2) + J(index(Joint::ShoulderRight), 2));
+  const Vec3 hc(0, kHipCenterHeight * H, torso_z);
+  const Vec3 sc(0, 0.5 * (J(index(Joint::ShoulderLeft), 1) + J(index(Joint::ShoulderRight), 1)), chest_z);
+  set(Joint::HipCenter, hc);
+  set(Joint::ShoulderCenter, sc);
+  set(Joint::Spine, hc + 0.2 * (sc - hc));
+  set(Joint::Head, local_centroid(V, Vec3(0, kHeadHeight * H, chest_z), 0.06 * H, 2));
+  return J;
+}
+
+// Nearest point parameter on segment a-b.
+double segment_t(const Vec3& p, const Vec3& a, const Vec3& b) {
+  const Vec3 d = b - a;
+  const double l2 = d.squaredNorm();
+  return l2 > 0 ? std::clamp((p - a).dot(d) / l2, 0.0, 1.0) : 0.0;
+}
+
+Vertices vertex_normals(const Vertices& V, const geometry::Faces& F) {
+  Vertices N = Vertices::Zero(V.rows(), 3);
+  for (Eigen::Index f = 0; f < F.rows(); ++f) {
+    const Vec3 a = V.row(F(f, 0)), b = V.row(F(f, 1)), c = V.row(F(f, 2));
+    const Vec3 n = (b - a).cross(c - a);
+    for (int k = 0; k < 3; ++k) N.row(F(f, k)) += n.transpose();
+  }
+  // Orient outwards: the signed volume of a closed outward mesh is positive.
+  double volume = 0;
+  for (Eigen::Index f = 0; f < F.rows(); ++f)
+    volume += Vec3(V.row(F(f, 0))).dot(Vec3(V.row(F(f, 1))).cross(Vec3(V.row(F(f, 2)))));
+  if (volume < 0) N *= -1;
+  N.rowwise().normalize();
+  return N;
+}
+
+// A bone may weigh a vertex only when the vertex's surface distance from the pelvis lies within the
+// bone's own range (its joints' nearest vertices', widened by `margin`): a hand resting on the hip
+// is near the hip's vertices in space but far from them along the surface.
+void weigh(BodyRig& rig, const Geodesic& G, double margin) {
+  const Vertices N = vertex_normals(rig.V, rig.F);
+  std::array<double, kJointCount> g_joint{};
+  for (int j = 0; j < kJointCount; ++j) {
+    Eigen::Index nearest = 0;
+    (rig.V.rowwise() - rig.joints.row(j)).rowwise().squaredNorm().minCoeff(&nearest);
+    g_joint[j] = G.distance[nearest];
+  }
+  rig.bone.resize(rig.V.rows());
+  rig.weight.resize(rig.V.rows());
+  for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
+    const Vec3 p = rig.V.row(i), n = N.row(i);
+    // Distances to the bones whose surface-distance range admits this vertex.
+    std::array<double, kJointCount> d{};
+    std::array<bool, kJointCount> visible{};
+    double nearest = 1e300;
+    int b_nearest = -1;
+    for (int b = 1; b < kJointCount; ++b) {
+      d[b] = 1e300;
+      const double g = G.distance[i], g0 = g_joint[kJointParent[b]], g1 = g_joint[b];
+      if (g < std::min(g0, g1) - margin || g > std::max(g0, g1) + margin) continue;
+      const Vec3 a = rig.joints.row(kJointParent[b]), c = rig.joints.row(b);
+      const Vec3 r = p - (a + segment_t(p, a, c) * (c - a));
+      d[b] = r.norm();
+      visible[b] = r.dot(n) >= -0.2 * d[b];  // else the bone lies beyond this vertex's own surface
+      if (d[b] < nearest) nearest = d[b], b_nearest = b;
+    }
+    if (b_nearest < 0) {  // off every range (a stray part): the nearest bone in space
+      for (int b = 1; b < kJointCount; ++b) {
+        const Vec3 a = rig.joints.row(kJointParent[b]), c = rig.joints.row(b);
+        d[b] = (p - (a + segment_t(p, a, c) * (c - a))).norm();
+        if (b_nearest < 0 || d[b] < nearest) nearest = d[b], b_nearest = b;
+      }
+      visible.fill(false);
+    }
+    // The two nearest visible bones not much farther than the nearest one (so a fingertip whose
+    // normal faces away from its own bone still follows the hand, not the other hand).
+    double d1 = 1e300, d2 = 1e300;
+    int b1 = b_nearest, b2 = b_nearest;
+    for (int b = 1; b < kJointCount; ++b) {
+      if (!visible[b] || d[b] > 2.0 * nearest + 0.02 * rig.joints(index(Joint::Head), 1)) continue;
+      if (d[b] < d1) d2 = d1, b2 = b1, d1 = d[b], b1 = b;
+      else if (d[b] < d2) d2 = d[b], b2 = b;
+    }
+    if (d1 > 1e299) d1 = nearest, b1 = b_nearest;
+    const double r = d2 < 1e299 ? std::pow(d1 / std::max(d2, 1e-9), 8) : 0.0;
+    rig.bone[i] = {static_cast<std::uint8_t>(b1), static_cast<std::uint8_t>(b2)};
+    rig.weight[i] = {static_cast<float>(1 / (1 + r)), static_cast<float>(r / (1 + r))};
+  }
+}
+
+void apply_girth(BodyRig& rig, double girth) {
+  if (girth == 1.0) return;
+  for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
+    const int b = rig.bone[i][0];
+    const Vec3 a = rig.joints.row(kJointParent[b]), c = rig.joints.row(b), p = rig.V.row(i);
+    const Vec3 q = a + segment_t(p, a, c) * (c - a);
+    rig.V.row(i) = (q + girth * (p - q)).transpose();
+  }
+  // Keep the soles on the floor.
+  const double floor = rig.V.col(1).minCoeff();
+  rig.V.col(1).array() -= floor;
+  rig.joints.col(1).array() -= floor;
+}
+
+Eigen::Matrix3d min_arc(const Vec3& from, const Vec3& to) {
+  if (from.norm() < 1e-9 || to.norm() < 1e-9) return Eigen::Matrix3d::Identity();
+  return Eigen::Quaterniond::FromTwoVectors(from, to).toRotationMatrix();
+}
+
+// An orthonormal frame from an up direction and a left direction (columns left, up, forward).
+Eigen::Matrix3d frame(const Vec3& up, const Vec3& left) {
+  const Vec3 u = up.normalized();
+  const Vec3 l = (left - left.dot(u) * u).normalized();
+  Eigen::Matrix3d F;
+  F.col(0) = l;
+  F.col(1) = u;
+  F.col(2) = l.cross(u);
+  return F;
+}
+
+}  // namespace
+
+BodyRig rig_body(const geometry::TriMesh& mesh, const BodyOptions& options) {
+  if (mesh.V.rows() < 100 || mesh.F.rows() < 100)
+    throw Error(fmt::format("body mesh: {} vertices, {} triangles; a human body needs more",
+                            mesh.V.rows(), mesh.F.rows()));
+  if (!(options.height_mm >= 1199.999 && options.height_mm <= 2000.001))
+    throw error_at("--height", fmt::format("{} m: expected a person's height, 1.2 .. 2.0 m", options.height_mm / 1000));
+  if (!(options.girth >= 0.799999 && options.girth <= 1.200001))
+    throw error_at("--girth", fmt::format("{} is outside 0.8 .. 1.2", options.girth));
+  BodyRig rig;
+  rig.V = canonical_vertices(mesh, options.height_mm);
+  rig.F = mesh.F;
+  const double H = options.height_mm;
+  // The pelvis vertex the surface distances start from.
+  Eigen::Index pelvis = 0;
+  (rig.V.rowwise() - Eigen::RowVector3d(0, kHipCenterHeight * H, 0)).rowwise().squaredNorm().minCoeff(&pelvis);
+  const Geodesic G = geodesic_from(rig.V, rig.F, static_cast<int>(pelvis));
+  rig.joints = place_joints(rig.V, H, G);
+  weigh(rig, G, 0.08 * H);
+  apply_girth(rig, options.girth);
+  return rig;
+}
+
+RigPose pose_rig(const BodyRig& rig, const KinectJoints& T) {
+  const KinectJoints& R0 = rig.joints;
+  auto row = [](const KinectJoints& M, Joint j) { return Vec3(M.row(index(j))); };
+  const Eigen::Matrix3d pelvis =
+      frame(row(T, Joint::Spine) - row(T, Joint::HipCenter), row(T, Joint::HipLeft) - row(T, Joint::HipRight)) *
+      frame(row(R0, Joint::Spine) - row(R0, Joint::HipCenter), row(R0, Joint::HipLeft) - row(R0, Joint::HipRight)).transpose();
+  const Eigen::Matrix3d chest =
+      frame(row(T, Joint::ShoulderCenter) - row(T, Joint::Spine), row(T, Joint::ShoulderLeft) - row(T, Joint::ShoulderRight)) *
+      frame(row(R0, Joint::ShoulderCenter) - row(R0, Joint::Spine), row(R0, Joint::ShoulderLeft) - row(R0, Joint::ShoulderRight)).transpose();
+  RigPose pose;
+  pose.rotation[0] = pelvis;
+  pose.joints.row(0) = T.row(0);
+  for (int j = 1; j < kJointCount; ++j) {
+    const int p = kJointParent[j];
+    // The frame this bone swings from: the pelvis or chest for bones leaving the torso's joints,
+    // else the parent bone's rotation.
+    Eigen::Matrix3d base;
+    if (p == index(Joint::HipCenter)) base = pelvis;
+    else if (p == index(Joint::Spine) || p == index(Joint::ShoulderCenter)) base = chest;
+    else base = pose.rotation[p];
+    const Vec3 rest = Vec3(R0.row(j)) - Vec3(R0.row(p));
+    const Vec3 target = Vec3(T.row(j)) - Vec3(T.row(p));
+    pose.rotation[j] = min_arc(base * rest, target) * base;
+    pose.joints.row(j) = pose.joints.row(p) + (pose.rotation[j] * rest).transpose();
+  }
+  return pose;
+}
+
+void skin(const BodyRig& rig, const RigPose& pose, Vertices& out) {
+  out.resize(rig.V.rows(), 3);
+  // Per bone: x' = R (x - rest parent) + posed parent, as a 3x4 affine map.
+  std::array<Eigen::Matrix<double, 3, 4>, kJointCount> M;
+  for (int b = 1; b < kJointCount; ++b) {
+    const int p = kJointParent[b];
+    M[b].leftCols<3>() = pose.rotation[b];
+    M[b].col(3) = Vec3(pose.joints.row(p)) - pose.rotation[b] * Vec3(rig.joints.row(p));
+  }
+  for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
+    const Eigen::Vector4d x(rig.V(i, 0), rig.V(i, 1), rig.V(i, 2), 1.0);
+    const auto& b = rig.bone[i];
+    const auto& w = rig.weight[i];
+    out.row(i) = (w[0] * (M[b[0]] * x) + w[1] * (M[b[1]] * x)).transpose();
+  }
+}
+
+}  // namespace mimic::simulate

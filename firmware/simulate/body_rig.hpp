@@ -1,0 +1,53 @@
+#pragma once
+// A human body surface rigged with the 20 Kinect joints, for the simulator: the mesh is brought
+// to a canonical frame (millimetres, y up, feet on y = 0, facing +z, its left on +x), scaled to a
+// height and a girth, the joints are placed inside it from landmarks (extremities, anthropometric
+// heights after Drillis & Contini, local centroids), and every vertex gets automatic weights to
+// the two nearest bones it can see (distance to the bone segment with a smooth (d1/d2)^8 falloff;
+// a bone on the far side of the vertex's own surface is skipped, so the chest does not follow the
+// arm hanging beside it).
+//
+//   V        #V by 3 rest positions, canonical frame, mm
+//   F        #F by 3 triangles
+//   joints   20 by 3 rest joint positions (core/skeleton.hpp order), mm
+//   bone     #V by 2 bone of each weight: bone b is the segment from kJointParent[b] to b (b >= 1)
+//   weight   #V by 2 weights (sum 1)
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "firmware/geometry/mesh.hpp"
+#include "firmware/simulate/kinect_mapping.hpp"
+
+namespace mimic::simulate {
+
+struct BodyRig {
+  geometry::Vertices V;
+  geometry::Faces F;
+  KinectJoints joints = KinectJoints::Zero();
+  std::vector<std::array<std::uint8_t, 2>> bone;
+  std::vector<std::array<float, 2>> weight;
+};
+
+struct BodyOptions {
+  double height_mm = 1750;  // 1200 .. 2000
+  double girth = 1.0;       // 0.8 .. 1.2: scales the body's thickness around its bones
+};
+
+// Throws mimic::Error when the mesh is not plausibly a standing human (empty, degenerate).
+BodyRig rig_body(const geometry::TriMesh& mesh, const BodyOptions& options);
+
+// Bone rotations that carry the rig's rest pose onto `targets` (20 joint positions, mm): the
+// pelvis and chest follow the hips' and shoulders' lines, each limb bone swings from its parent's
+// frame onto the target direction. Returns the posed joints (the rig's bone lengths, the targets'
+// directions, HipCenter at the target's) and the 20 bone rotations (index 0 = pelvis).
+struct RigPose {
+  KinectJoints joints;
+  std::array<Eigen::Matrix3d, kJointCount> rotation;
+};
+RigPose pose_rig(const BodyRig& rig, const KinectJoints& targets);
+
+// Linear blend skinning of the rig's rest vertices by a pose: out #V by 3.
+void skin(const BodyRig& rig, const RigPose& pose, geometry::Vertices& out);
+
+}  // namespace mimic::simulate

@@ -1,0 +1,10 @@
+# The Kinect v1 simulator: BVH reading and joint mapping, the rigged body and its truth joints, the
+# sensor model as the simulator applies it, and its realism against a real Kinect recording
+# (../shared/data/kinect/openiss-standing; skipped when absent).
+mimic_add_test(test_simulate
+  SOURCES bvh_test.cpp sensor_test.cpp simulator_test.cpp realism_test.cpp
+  DEPS mimic_simulate mimic_capture mimic_geometry mimic_core)
+# tests/benchmarks makes bench_simulate from simulate_benchmark.cpp; it needs the simulator.
+if(TARGET bench_simulate)
+  target_link_libraries(bench_simulate PRIVATE mimic_simulate mimic_capture mimic_geometry)
+endif()
