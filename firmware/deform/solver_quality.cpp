@@ -32,7 +32,8 @@ TriMesh cache_mesh(const CharacterCache& cache) {
 
 ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, std::string_view solver,
                          std::span<const Handle> handles, const ScriptedRunOptions& options) {
-  if (options.reference_dir.empty()) throw error_at("run_scripted", "no reference directory");
+  if (options.quality && options.reference_dir.empty())
+    throw error_at("run_scripted", "no reference directory");
   const std::vector<Handle> handle_list(handles.begin(), handles.end());
   const std::vector<ScriptedPose> poses = scripted_poses(mesh, handle_list);
   const Targets rest_targets = handle_centroids(mesh.V, handles);
@@ -56,7 +57,7 @@ ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, std::
     start = Clock::now();
     blend_vertices(skin, transforms, X);
     run.reconstruct_ms.push_back(ms_since(start));
-    if (pose < 0) continue;
+    if (pose < 0 || !options.quality) continue;
 
     const ScriptedPose& key = poses[static_cast<std::size_t>(pose)];
     const geometry::Vertices ours =

@@ -31,7 +31,9 @@ struct PoseQuality {
 
 struct ScriptedRunOptions {
   int frames = 120;                     // along rest -> kung_fu -> lean -> head_down -> rest
-  std::filesystem::path reference_dir;  // where converged references are cached (required)
+  std::filesystem::path reference_dir;  // where converged references are cached (required
+                                        // when quality is on)
+  bool quality = true;                  // false: times only, no key-pose figures (poses empty)
   SolverOptions solver;
 };
 

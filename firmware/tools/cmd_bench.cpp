@@ -2,7 +2,8 @@
 //   mimic bench deform CACHE [--solver paper|arap] [--handles N] [--frames N] [--json]
 // moves N automatic handles (mesh extremities) along the scripted path of the paper's poses
 // (handles.hpp) and reports load, solve and reconstruction times and, at the key poses, the
-// quality against a converged full ARAP solve (cached in --reference-dir, by default CACHE.ref/).
+// quality against a converged full ARAP solve (cached in --reference-dir, by default CACHE.ref/;
+// --skip-quality reports the times alone).
 // Another area adds its own `bench <area>` subcommand in register_bench below.
 #include <algorithm>
 #include <chrono>
@@ -31,6 +32,7 @@ struct DeformBenchArgs {
   double handle_weight = deform::SolverOptions{}.handle_weight;
   std::string reference_dir;
   bool json = false;
+  bool skip_quality = false;
 };
 
 double percentile(std::vector<double> v, double p) {
@@ -57,6 +59,7 @@ void run_deform_bench(const DeformBenchArgs& a) {
   options.frames = a.frames;
   options.solver = solver_options;
   options.reference_dir = a.reference_dir.empty() ? a.cache + ".ref" : a.reference_dir;
+  options.quality = !a.skip_quality;
   const deform::ScriptedRun run = deform::run_scripted(cache, mesh, a.solver, handles, options);
   const deform::PoseQuality worst = deform::worst_pose(run.poses);
 
@@ -70,18 +73,23 @@ void run_deform_bench(const DeformBenchArgs& a) {
           poses.empty() ? "" : ", ", p.pose, p.arap_energy_ratio, p.handle_residual, p.rms_to_arap,
           p.folded_fraction, p.reference_iterations, p.reference_converged);
     }
+    // Without quality (--skip-quality) the quality keys are null.
+    auto figure = [&](double x, int digits) {
+      return a.skip_quality ? std::string("null") : fmt::format("{:.{}f}", x, digits);
+    };
     std::printf(
         "{\"solver\": \"%s\", \"vertices\": %d, \"triangles\": %d, \"transforms\": %d, "
         "\"crossed_triangles\": %d, \"handles\": %d, \"frames\": %d, \"iterations\": %d, "
         "\"load_ms\": %.3f, \"set_handles_ms\": %.3f, \"solve_ms_median\": %.4f, "
-        "\"solve_ms_p99\": %.4f, \"reconstruct_ms_median\": %.4f, \"arap_energy_ratio\": %.4f, "
-        "\"handle_residual\": %.6f, \"rms_to_arap\": %.6f, \"folded_fraction\": %.6f, "
+        "\"solve_ms_p99\": %.4f, \"reconstruct_ms_median\": %.4f, \"arap_energy_ratio\": %s, "
+        "\"handle_residual\": %s, \"rms_to_arap\": %s, \"folded_fraction\": %s, "
         "\"poses\": [%s]}\n",
         a.solver.c_str(), cache.vertex_count(), cache.face_count(), cache.transform_count(),
         cache.crossed_count(), a.handles, a.frames, a.iterations, load_ms, run.set_handles_ms,
         percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
-        percentile(run.reconstruct_ms, 0.5), worst.arap_energy_ratio, worst.handle_residual,
-        worst.rms_to_arap, worst.folded_fraction, poses.c_str());
+        percentile(run.reconstruct_ms, 0.5), figure(worst.arap_energy_ratio, 4).c_str(),
+        figure(worst.handle_residual, 6).c_str(), figure(worst.rms_to_arap, 6).c_str(),
+        figure(worst.folded_fraction, 6).c_str(), poses.c_str());
     return;
   }
   std::printf("%s: solver %s, %d vertices, %d triangles, %d transforms, %d crossed triangles\n",
@@ -92,6 +100,7 @@ void run_deform_bench(const DeformBenchArgs& a) {
   std::printf("solve (%d iterations) median %.4f ms, p99 %.4f ms; X = W R median %.4f ms\n",
               a.iterations, percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
               percentile(run.reconstruct_ms, 0.5));
+  if (a.skip_quality) return;
   std::printf("%-10s %12s %12s %12s %12s\n", "pose", "E/E_arap", "residual", "rms_to_arap",
               "folded");
   for (const auto& p : run.poses) {
@@ -118,6 +127,8 @@ void register_bench_deform(CLI::App& bench) {
   cmd->add_option("--reference-dir", args->reference_dir,
                   "Where converged ARAP references are cached (default CACHE.ref)");
   cmd->add_flag("--json", args->json, "One JSON object on stdout");
+  cmd->add_flag("--skip-quality", args->skip_quality,
+                "Times only: no converged ARAP references (minutes on a large mesh)");
   cmd->callback([args] { run_deform_bench(*args); });
 }
 

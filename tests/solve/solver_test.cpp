@@ -156,7 +156,13 @@ TEST(ScriptedRun, ReportsEveryKeyPoseForBothSolvers) {
       EXPECT_LT(p.handle_residual, 0.01) << solver << " " << p.pose;
     }
   }
-  std::filesystem::remove_all(options.reference_dir);
+  // Times alone: no references needed, no key-pose figures.
+  options.quality = false;
+  options.reference_dir.clear();
+  const ScriptedRun times = run_scripted(cache, mesh, "arap", handles, options);
+  EXPECT_TRUE(times.poses.empty());
+  EXPECT_EQ(times.solve_ms.size(), 16u);
+  std::filesystem::remove_all(dir / "scripted-test.ref");
   std::filesystem::remove(path);
 }
 
