@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace mimic::render {
 
@@ -32,6 +33,29 @@ void vertex_normals(std::span<const float> positions, std::span<const std::int32
       n[v + 2] = 1.0f;
     }
   }
+}
+
+VertexRings vertex_rings(int vertex_count, std::span<const std::int32_t> faces) {
+  const auto V = static_cast<std::size_t>(vertex_count);
+  VertexRings rings;
+  rings.first_count.assign(V * 2, 0);
+  for (const std::int32_t v : faces) ++rings.first_count[static_cast<std::size_t>(v) * 2 + 1];
+  std::int32_t next = 0;
+  for (std::size_t v = 0; v < V; ++v) {
+    rings.first_count[v * 2] = next;
+    next += rings.first_count[v * 2 + 1];
+  }
+  rings.corners.assign(faces.size() * 2, 0);
+  std::vector<std::int32_t> filled(V, 0);
+  for (std::size_t f = 0; f + 2 < faces.size(); f += 3) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const auto v = static_cast<std::size_t>(faces[f + k]);
+      const auto entry = static_cast<std::size_t>(rings.first_count[v * 2] + filled[v]++);
+      rings.corners[entry * 2] = faces[f + (k + 1) % 3];
+      rings.corners[entry * 2 + 1] = faces[f + (k + 2) % 3];
+    }
+  }
+  return rings;
 }
 
 }  // namespace mimic::render

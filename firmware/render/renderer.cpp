@@ -109,17 +109,18 @@ struct Renderer::State {
   bool have_character = false;
   bool character_uploaded = false;
   PackedSkin packed;
-  std::vector<float> rest_normals;  // #V by 3
   std::vector<float> blended;       // CPU path: #V by 3 positions then #V by 3 normals
   std::size_t upload_bytes = 0;
 
   bool gl_ready = false;
-  GlProgram character_program, backdrop_program, blend_program;
-  GlVertexArray character_vao, blend_vao, empty_vao;
-  // GPU path: rest, normal_buffer and slots feed the blend pass, which writes blended_buffer
-  // (#V by 6 interleaved); CPU path: blended_buffer holds #V by 3 positions then #V by 3 normals.
-  GlBuffer rest_buffer, normal_buffer, slot_buffer, index_buffer, blended_buffer;
-  GlTexture transform_texture;
+  GlProgram character_program, backdrop_program, blend_program, normal_program;
+  GlVertexArray character_vao, blend_vao, normal_vao, empty_vao;
+  // blended_buffer: #V by 3 positions then #V by 3 normals, what the draws read. GPU path: the
+  // blend pass writes the positions (from rest_buffer and slot_buffer), they are copied into
+  // positions_texture, and the normal pass writes the normals (from ring_buffer, rings_texture).
+  GlBuffer rest_buffer, slot_buffer, ring_buffer, index_buffer, blended_buffer;
+  GlTexture transform_texture, positions_texture, rings_texture;
+  int positions_width = 0, positions_height = 0;
   GLint max_texture_size = 0;
   int samples = 0;
 
@@ -136,6 +137,7 @@ struct Renderer::State {
   void ensure_framebuffer(const FrameTarget& t);
   void upload_transforms(std::span<const float> transforms);
   void upload_cpu_blend(std::span<const float> transforms);
+  void upload_gpu_blend();
   void blend_on_gpu();
   void draw_frame();
   void draw_character(bool shadow);
@@ -180,39 +182,7 @@ void Renderer::State::upload_character() {
   glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 6 * sizeof(float)), nullptr,
                gpu ? GL_DYNAMIC_COPY : GL_STREAM_DRAW);
   if (gpu) {
-    // The blend pass: rest attributes and slots in, blended positions and normals out.
-    blend_program = link(shaders::blend_vertex(groups), shaders::null_fragment(), "blend",
-                         {"tf_position", "tf_normal"});
-    blend_vao = make_vertex_array();
-    glBindVertexArray(blend_vao.get());
-    rest_buffer = make_buffer();
-    glBindBuffer(GL_ARRAY_BUFFER, rest_buffer.get());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 3 * sizeof(float)),
-                 skin.rest.data(), GL_STATIC_DRAW);
-    glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    normal_buffer = make_buffer();
-    glBindBuffer(GL_ARRAY_BUFFER, normal_buffer.get());
-    glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 3 * sizeof(float)),
-                 rest_normals.data(), GL_STATIC_DRAW);
-    glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-    slot_buffer = make_buffer();
-    glBindBuffer(GL_ARRAY_BUFFER, slot_buffer.get());
-    glBufferData(GL_ARRAY_BUFFER,
-                 static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
-                 packed.words.data(), GL_STATIC_DRAW);
-    const auto stride = static_cast<GLsizei>(groups * 4 * sizeof(std::uint32_t));
-    for (int g = 0; g < groups; ++g) {
-      glEnableVertexAttribArray(static_cast<GLuint>(2 + g));
-      glVertexAttribIPointer(static_cast<GLuint>(2 + g), 4, GL_UNSIGNED_INT, stride,
-                             reinterpret_cast<const void*>(g * 4 * sizeof(std::uint32_t)));
-    }
-    glEnableVertexAttribArray(0);
-    glEnableVertexAttribArray(1);
-    transform_texture = make_texture();
-    glBindTexture(GL_TEXTURE_2D, transform_texture.get());
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 3, skin.transform_count);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    upload_gpu_blend();
   } else {
     blended.assign(V * 6, 0.0f);
   }
@@ -226,16 +196,86 @@ void Renderer::State::upload_character() {
                static_cast<GLsizeiptr>(character.faces.size() * sizeof(std::int32_t)),
                character.faces.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
-  const auto stride = static_cast<GLsizei>(gpu ? 6 * sizeof(float) : 3 * sizeof(float));
-  const std::size_t normals_at = gpu ? 3 * sizeof(float) : V * 3 * sizeof(float);
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, stride,
-                        reinterpret_cast<const void*>(normals_at));
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
+                        reinterpret_cast<const void*>(V * 3 * sizeof(float)));
   glEnableVertexAttribArray(0);
   glEnableVertexAttribArray(1);
   glBindVertexArray(0);
   character_uploaded = true;
   framed_aspect = 0.0f;
+}
+
+// The GPU blend's objects: the blend pass (rest positions and slots in), the normal pass (each
+// vertex's ring of faces in), the transforms texture and the blended positions' texture.
+void Renderer::State::upload_gpu_blend() {
+  const deform::BlendSkin& skin = character.skin;
+  const auto V = static_cast<std::size_t>(skin.vertex_count);
+  const int groups = packed.groups;
+  const VertexRings rings = vertex_rings(skin.vertex_count, character.faces);
+  const int entries = static_cast<int>(rings.corners.size() / 2);
+  const int rings_width = std::min(entries, 4096);
+  const int rings_height = (entries + rings_width - 1) / rings_width;
+  positions_width = std::min(skin.vertex_count, 2048);
+  positions_height = (skin.vertex_count + positions_width - 1) / positions_width;
+  if (rings_height > max_texture_size || positions_height > max_texture_size)
+    throw error_at(kWhere, fmt::format("#V = {} vertices, #F = {} faces exceed the GPU's texture "
+                                       "height {}", skin.vertex_count,
+                                       character.faces.size() / 3, max_texture_size));
+  blend_program = link(shaders::blend_vertex(groups), shaders::null_fragment(), "blend",
+                       {"tf_position"});
+  normal_program = link(shaders::normal_vertex(), shaders::null_fragment(), "normal",
+                        {"tf_normal"});
+
+  blend_vao = make_vertex_array();
+  glBindVertexArray(blend_vao.get());
+  rest_buffer = make_buffer();
+  glBindBuffer(GL_ARRAY_BUFFER, rest_buffer.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 3 * sizeof(float)), skin.rest.data(),
+               GL_STATIC_DRAW);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
+  glEnableVertexAttribArray(0);
+  slot_buffer = make_buffer();
+  glBindBuffer(GL_ARRAY_BUFFER, slot_buffer.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
+               packed.words.data(), GL_STATIC_DRAW);
+  const auto stride = static_cast<GLsizei>(groups * 4 * sizeof(std::uint32_t));
+  for (int g = 0; g < groups; ++g) {
+    glEnableVertexAttribArray(static_cast<GLuint>(2 + g));
+    glVertexAttribIPointer(static_cast<GLuint>(2 + g), 4, GL_UNSIGNED_INT, stride,
+                           reinterpret_cast<const void*>(g * 4 * sizeof(std::uint32_t)));
+  }
+
+  normal_vao = make_vertex_array();
+  glBindVertexArray(normal_vao.get());
+  ring_buffer = make_buffer();
+  glBindBuffer(GL_ARRAY_BUFFER, ring_buffer.get());
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(rings.first_count.size() * sizeof(std::int32_t)),
+               rings.first_count.data(), GL_STATIC_DRAW);
+  glVertexAttribIPointer(0, 2, GL_INT, 0, nullptr);
+  glEnableVertexAttribArray(0);
+  glBindVertexArray(0);
+
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  std::vector<std::int32_t> padded(static_cast<std::size_t>(rings_width) * rings_height * 2, 0);
+  std::copy(rings.corners.begin(), rings.corners.end(), padded.begin());
+  rings_texture = make_texture();
+  glBindTexture(GL_TEXTURE_2D, rings_texture.get());
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RG32I, rings_width, rings_height);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, rings_width, rings_height, GL_RG_INTEGER, GL_INT,
+                  padded.data());
+  positions_texture = make_texture();
+  glBindTexture(GL_TEXTURE_2D, positions_texture.get());
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGB32F, positions_width, positions_height);
+  transform_texture = make_texture();
+  glBindTexture(GL_TEXTURE_2D, transform_texture.get());
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 3, skin.transform_count);
+  for (const GlTexture* t : {&rings_texture, &positions_texture, &transform_texture}) {
+    glBindTexture(GL_TEXTURE_2D, t->get());
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+  }
 }
 
 void Renderer::State::ensure_framebuffer(const FrameTarget& t) {
@@ -283,15 +323,40 @@ void Renderer::State::upload_cpu_blend(std::span<const float> transforms) {
 // X = W R for every vertex in one pass with the rasterizer off, captured by transform feedback
 // into blended_buffer: the shadow and the lit pass then draw it without blending twice.
 void Renderer::State::blend_on_gpu() {
+  const auto V = static_cast<GLsizeiptr>(character.skin.vertex_count);
+  const GLsizeiptr bytes = V * 3 * static_cast<GLsizeiptr>(sizeof(float));
   glEnable(GL_RASTERIZER_DISCARD);
+  // X = W R: positions into the first half of blended_buffer.
   glUseProgram(blend_program.get());
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, transform_texture.get());
   set(blend_program.get(), "u_transforms", 0);
   glBindVertexArray(blend_vao.get());
-  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get());
+  glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get(), 0, bytes);
   glBeginTransformFeedback(GL_POINTS);
-  glDrawArrays(GL_POINTS, 0, character.skin.vertex_count);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(V));
+  glEndTransformFeedback();
+  glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
+  // The positions into a texture (a copy on the GPU: the buffer as pixel source; the texture's
+  // padding texels read past the positions, into the normals half, and are never fetched).
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, blended_buffer.get());
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glBindTexture(GL_TEXTURE_2D, positions_texture.get());
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, positions_width, positions_height, GL_RGB, GL_FLOAT,
+                  nullptr);
+  glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
+  // Normals into the second half.
+  glUseProgram(normal_program.get());
+  glActiveTexture(GL_TEXTURE1);
+  glBindTexture(GL_TEXTURE_2D, rings_texture.get());
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_2D, positions_texture.get());
+  set(normal_program.get(), "u_positions", 0);
+  set(normal_program.get(), "u_rings", 1);
+  glBindVertexArray(normal_vao.get());
+  glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get(), bytes, bytes);
+  glBeginTransformFeedback(GL_POINTS);
+  glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(V));
   glEndTransformFeedback();
   glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
   glBindVertexArray(0);
@@ -376,13 +441,10 @@ void Renderer::set_character(const Character& character, const Look& look) {
   validate(character);
   PackedSkin packed;
   if (state_->options.blend == BlendPath::gpu) packed = pack_skin(character.skin);
-  std::vector<float> normals(character.skin.rest.size());
-  vertex_normals(character.skin.rest, character.faces, normals);
   upright_model(character.skin.rest, look.orientation);  // checks the orientation now
   state_->character = character;
   state_->look = look;
   state_->packed = std::move(packed);
-  state_->rest_normals = std::move(normals);
   state_->have_character = true;
   state_->character_uploaded = false;
 }

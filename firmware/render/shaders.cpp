@@ -33,14 +33,10 @@ std::string slot_calls(int groups) {
 std::string blend_vertex(int blend_groups) {
   // Transforms: an RGBA32F texture 3 wide and T high; texel (r, t) is row r of transform t's
   // 3x4 [A | t] (deform/blend.hpp), so the frame's upload is the transforms array as it is.
-  // Normals: the blended linear part L applied through its cofactor matrix (det(L) L^-T, whose
-  // rows are cross products of L's rows), which stays right under non-uniform scale and shear.
   return std::string(kHeader) + slot_inputs(blend_groups) + R"(
 layout(location = 0) in vec3 a_position;  // rest, model space
-layout(location = 1) in vec3 a_normal;    // rest normal
 uniform highp sampler2D u_transforms;
-out vec3 tf_position;  // captured by transform feedback (interleaved with tf_normal)
-out vec3 tf_normal;
+out vec3 tf_position;  // captured by transform feedback
 
 void accumulate(uvec4 slots, inout vec4 r0, inout vec4 r1, inout vec4 r2, inout float total) {
   for (int k = 0; k < 4; ++k) {
@@ -62,11 +58,39 @@ void main() {
 )" + slot_calls(blend_groups) + R"(
   // The weights were quantized to 16 bits: renormalize so they sum to 1 again.
   float s = total > 0.0 ? 1.0 / total : 0.0;
-  r0 *= s; r1 *= s; r2 *= s;
   vec4 q = vec4(a_position, 1.0);
-  tf_position = vec3(dot(r0, q), dot(r1, q), dot(r2, q));
-  tf_normal = vec3(dot(cross(r1.xyz, r2.xyz), a_normal), dot(cross(r2.xyz, r0.xyz), a_normal),
-                   dot(cross(r0.xyz, r1.xyz), a_normal));
+  tf_position = s * vec3(dot(r0, q), dot(r1, q), dot(r2, q));
+  gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
+}
+)";
+}
+
+std::string normal_vertex() {
+  // The normals of the blended surface, as vertex_normals computes them on the CPU (normals.hpp):
+  // the cross products of the faces around the vertex, from the blended positions (copied into
+  // a texture) and the vertex's ring of faces (vertex_rings, an integer texture).
+  return std::string(kHeader) + R"(
+layout(location = 0) in ivec2 a_ring;  // first entry, entry count
+uniform highp sampler2D u_positions;   // texel v: blended position of vertex v (row-wrapped)
+uniform highp isampler2D u_rings;      // texel e: the other two corners of face e of a ring
+out vec3 tf_normal;
+
+vec3 position(int v) {
+  int w = textureSize(u_positions, 0).x;
+  return texelFetch(u_positions, ivec2(v % w, v / w), 0).xyz;
+}
+
+void main() {
+  vec3 p = position(gl_VertexID);
+  vec3 n = vec3(0.0);
+  int w = textureSize(u_rings, 0).x;
+  for (int i = 0; i < a_ring.y; ++i) {
+    int e = a_ring.x + i;
+    ivec2 bc = texelFetch(u_rings, ivec2(e % w, e / w), 0).xy;
+    n += cross(position(bc.x) - p, position(bc.y) - p);
+  }
+  float l = length(n);
+  tf_normal = l > 0.0 ? n / l : vec3(0.0, 0.0, 1.0);
   gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 }
 )";

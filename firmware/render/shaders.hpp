@@ -6,9 +6,11 @@
 
 namespace mimic::render::shaders {
 
-// The GPU vertex blend (X = W R, Eq. 8) as a transform-feedback pass: from the rest position,
-// normal and G uvec4 slot attributes (skin_attributes.hpp) to tf_position, tf_normal.
+// The GPU vertex blend (X = W R, Eq. 8) as a transform-feedback pass: from the rest position
+// and G uvec4 slot attributes (skin_attributes.hpp) to tf_position.
 std::string blend_vertex(int blend_groups);
+// The second transform-feedback pass: tf_normal of each vertex from the blended positions.
+std::string normal_vertex();
 // The character drawn from blended positions and normals (either path; also the shadow).
 std::string character_vertex();
 std::string character_fragment();

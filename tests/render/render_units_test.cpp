@@ -2,6 +2,7 @@
 #include <cmath>
 #include <filesystem>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include "firmware/render/framing.hpp"
@@ -50,6 +51,33 @@ TEST(Normals, OfATetrahedronPointOutwards) {
   EXPECT_NEAR(n[2], -s, 1e-5f);
   for (int v = 0; v < 4; ++v)
     EXPECT_NEAR(std::hypot(n[3 * v], n[3 * v + 1], n[3 * v + 2]), 1.0f, 1e-5f);
+}
+
+TEST(Normals, RingsListTheOtherCornersOfEachFaceInOrder) {
+  const std::vector<float> p = {0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1};
+  const std::vector<std::int32_t> f = {0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3};
+  const VertexRings rings = vertex_rings(4, f);
+  ASSERT_EQ(rings.first_count.size(), 8u);
+  ASSERT_EQ(rings.corners.size(), 24u);
+  // The normal from the rings is the normal vertex_normals gives.
+  std::vector<float> n(12);
+  vertex_normals(p, f, n);
+  for (int v = 0; v < 4; ++v) {
+    EXPECT_EQ(rings.first_count[2 * v + 1], 3);
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();
+    const Eigen::Vector3f pv(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
+    for (int i = 0; i < rings.first_count[2 * v + 1]; ++i) {
+      const int e = rings.first_count[2 * v] + i;
+      const int b = rings.corners[2 * e], c = rings.corners[2 * e + 1];
+      EXPECT_NE(b, v);
+      EXPECT_NE(c, v);
+      const Eigen::Vector3f pb(p[3 * b], p[3 * b + 1], p[3 * b + 2]);
+      const Eigen::Vector3f pc(p[3 * c], p[3 * c + 1], p[3 * c + 2]);
+      sum += (pb - pv).cross(pc - pv);
+    }
+    sum.normalize();
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], n[3 * v + c], 1e-5f) << v;
+  }
 }
 
 TEST(Framing, UprightOnTheFloorAndCentred) {

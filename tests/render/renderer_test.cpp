@@ -101,6 +101,24 @@ TEST(BlendPaths, GpuBlendMatchesCpuReconstruction) {
   testing::save_output("figure_bent_cpu", cpu);
 }
 
+TEST(BlendPaths, GpuNormalsFollowTheBlendedSurfaceUnderStretch) {
+  // Bands scaled alternately wide and narrow across the body: the surface between two bands
+  // tilts, which normals taken from the blended transforms alone would miss (visible bands); the
+  // GPU's normal pass recomputes them from the blended positions, as the CPU path does.
+  const testing::SkinnedMesh figure = testing::generated_figure(8);
+  std::vector<float> transforms = testing::rest_pose(figure);
+  for (int b = 0; b < figure.transforms; ++b) {
+    const float widen = b % 2 == 0 ? 1.0f : 1.7f;
+    transforms[static_cast<std::size_t>(b) * 12 + 0] = widen;   // x scale
+    transforms[static_cast<std::size_t>(b) * 12 + 10] = widen;  // z scale
+  }
+  const Image gpu = draw(figure, Look{}, transforms, BlendPath::gpu);
+  const Image cpu = draw(figure, Look{}, transforms, BlendPath::cpu);
+  const ImageDifference d = compare_images(gpu, cpu);
+  EXPECT_TRUE(within(d, ImageTolerance{})) << d.str();
+  testing::save_output("figure_stretched_gpu", gpu);
+}
+
 TEST(BlendPaths, GpuBlendMatchesCpuOnSampleWithPaddedSlots) {
   const auto path = testing::sample_mesh(kArmadillo.name);
   if (path.empty()) GTEST_SKIP() << "sample mesh armadillo not fetched";
