@@ -20,7 +20,6 @@ TEST(CheckShippedConfigs, AllWellOnceBaked) {
   const fs::path caches = scratch_dir();
   const std::string env = "MIMIC_SAMPLES=" + quoted(samples) + " MIMIC_CACHE=" + quoted(caches);
   const fs::path configs = fs::path(MIMIC_SOURCE_DIR) / "configs";
-  std::string refused;
   for (const char* name : {"cow", "man", "armadillo", "diplodocus"}) {
     SCOPED_TRACE(name);
     const fs::path character = configs / "characters" / (std::string(name) + ".toml");
@@ -29,19 +28,10 @@ TEST(CheckShippedConfigs, AllWellOnceBaked) {
     EXPECT_NE(r.output.find("does not exist (expected a baked cache"), std::string::npos);
     r = run_mimic(fmt::format("bake {} -o {}", quoted(samples / "meshes" / (std::string(name) + ".off")),
                               quoted(caches / (std::string(name) + ".cache"))));
-    if (r.status != 0) {  // the bake refuses the mesh: check must say so too
-      refused += r.output;
-      r = run_mimic("check " + quoted(character), env);
-      EXPECT_EQ(r.status, 1);
-      EXPECT_NE(r.output.find("the bake refuses this mesh"), std::string::npos) << r.output;
-      continue;
-    }
+    ASSERT_EQ(r.status, 0) << "the bake refuses a shipped mesh: " << r.output;
     r = run_mimic("check " + quoted(character), env);
     EXPECT_EQ(r.status, 0) << r.output;
   }
-  if (!refused.empty())
-    GTEST_SKIP() << "the bake refuses a shipped mesh, so the appliance cannot check clean:\n"
-                 << refused;
   const auto r = run_mimic("check " + quoted(configs / "mimic.toml"), env);
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("OK (4 characters, 8 presets)"), std::string::npos) << r.output;

@@ -102,6 +102,27 @@ TEST(MeshClean, WeldsSplitVerticesAndDropsCollapsedFacesAndUnused) {
   EXPECT_NEAR((m.V - t.V).norm(), 0.0, 0.0);  // first occurrences keep the original order
 }
 
+TEST(MeshClean, KeepsApartVerticesThatOnlyTouch) {
+  // Two fans of two faces, around edges (C, A) and (C, B), with A and B at one position (the
+  // diplodocus sample touches itself like this): welding A and B would give edge (C, A) four
+  // faces, so they stay apart.
+  TriMesh m;
+  m.V.resize(7, 3);
+  m.V << 0, 0, 0,  // C
+      1, 0, 0,     // A
+      0.5, 1, 0, 0.5, -1, 0,
+      1, 0, 0,  // B, where A is
+      0.5, 0, 1, 0.5, 0, -1;
+  m.F.resize(4, 3);
+  m.F << 0, 1, 2, 1, 0, 3, 0, 4, 5, 4, 0, 6;
+  const TriMesh before = m;
+  const auto report = mimic::geometry::clean_mesh(m);
+  EXPECT_EQ(report.welded, 0);
+  EXPECT_EQ(m.F, before.F);
+  EXPECT_EQ(m.V, before.V);
+  EXPECT_NO_THROW(check_mesh(m, "touching"));
+}
+
 TEST(Adjacency, FaceNeighboursAreMutualAndComponentsCounted) {
   const TriMesh m = mimic::test::icosphere(2);
   const auto FF = mimic::geometry::face_adjacency(m);
