@@ -115,12 +115,14 @@ struct Renderer::State {
   bool gl_ready = false;
   GlProgram character_program, backdrop_program, blend_program, normal_program;
   GlVertexArray character_vao, blend_vao, normal_vao, empty_vao;
-  // blended_buffer: #V by 3 positions then #V by 3 normals, what the draws read. GPU path: the
-  // blend pass writes the positions (from rest_buffer and slot_buffer), they are copied into
-  // positions_texture, and the normal pass writes the normals (from ring_buffer, rings_texture).
+  // blended_buffer: positions then #V by 3 normals (from normals_offset), what the draws read.
+  // CPU path: #V by 3 positions. GPU path: the blend pass writes #V by 4 positions (w = 1, padded
+  // to the size of positions_texture, into which they are copied on the GPU), then the normal
+  // pass writes the normals (from ring_buffer and rings_texture).
   GlBuffer rest_buffer, slot_buffer, ring_buffer, index_buffer, blended_buffer;
   GlTexture transform_texture, positions_texture, rings_texture;
   int positions_width = 0, positions_height = 0;
+  std::size_t normals_offset = 0;  // bytes
   GLint max_texture_size = 0;
   int samples = 0;
 
@@ -177,15 +179,17 @@ void Renderer::State::upload_character() {
                            "character");
 
   const auto V = static_cast<std::size_t>(skin.vertex_count);
-  blended_buffer = make_buffer();
-  glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(V * 6 * sizeof(float)), nullptr,
-               gpu ? GL_DYNAMIC_COPY : GL_STREAM_DRAW);
   if (gpu) {
-    upload_gpu_blend();
+    upload_gpu_blend();  // sets positions_width, positions_height
+    normals_offset = static_cast<std::size_t>(positions_width) * positions_height * 4 * sizeof(float);
   } else {
     blended.assign(V * 6, 0.0f);
+    normals_offset = V * 3 * sizeof(float);
   }
+  blended_buffer = make_buffer();
+  glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
+  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(normals_offset + V * 3 * sizeof(float)),
+               nullptr, gpu ? GL_DYNAMIC_COPY : GL_STREAM_DRAW);
 
   // The draws (shadow and lit) read the blended positions and normals.
   character_vao = make_vertex_array();
@@ -196,9 +200,9 @@ void Renderer::State::upload_character() {
                static_cast<GLsizeiptr>(character.faces.size() * sizeof(std::int32_t)),
                character.faces.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 0, nullptr);
-  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0,
-                        reinterpret_cast<const void*>(V * 3 * sizeof(float)));
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, static_cast<GLsizei>((gpu ? 4 : 3) * sizeof(float)),
+                        nullptr);
+  glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, reinterpret_cast<const void*>(normals_offset));
   glEnableVertexAttribArray(0);
   glEnableVertexAttribArray(1);
   glBindVertexArray(0);
@@ -267,7 +271,7 @@ void Renderer::State::upload_gpu_blend() {
                   padded.data());
   positions_texture = make_texture();
   glBindTexture(GL_TEXTURE_2D, positions_texture.get());
-  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGB32F, positions_width, positions_height);
+  glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, positions_width, positions_height);
   transform_texture = make_texture();
   glBindTexture(GL_TEXTURE_2D, transform_texture.get());
   glTexStorage2D(GL_TEXTURE_2D, 1, GL_RGBA32F, 3, skin.transform_count);
@@ -324,28 +328,29 @@ void Renderer::State::upload_cpu_blend(std::span<const float> transforms) {
 // into blended_buffer: the shadow and the lit pass then draw it without blending twice.
 void Renderer::State::blend_on_gpu() {
   const auto V = static_cast<GLsizeiptr>(character.skin.vertex_count);
-  const GLsizeiptr bytes = V * 3 * static_cast<GLsizeiptr>(sizeof(float));
+  const GLsizeiptr position_bytes = V * 4 * static_cast<GLsizeiptr>(sizeof(float));
+  const GLsizeiptr normal_bytes = V * 3 * static_cast<GLsizeiptr>(sizeof(float));
   glEnable(GL_RASTERIZER_DISCARD);
-  // X = W R: positions into the first half of blended_buffer.
+  // X = W R: positions into the start of blended_buffer.
   glUseProgram(blend_program.get());
   glActiveTexture(GL_TEXTURE0);
   glBindTexture(GL_TEXTURE_2D, transform_texture.get());
   set(blend_program.get(), "u_transforms", 0);
   glBindVertexArray(blend_vao.get());
-  glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get(), 0, bytes);
+  glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get(), 0, position_bytes);
   glBeginTransformFeedback(GL_POINTS);
   glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(V));
   glEndTransformFeedback();
   glBindBufferBase(GL_TRANSFORM_FEEDBACK_BUFFER, 0, 0);
-  // The positions into a texture (a copy on the GPU: the buffer as pixel source; the texture's
-  // padding texels read past the positions, into the normals half, and are never fetched).
+  // The positions into a texture (a copy on the GPU: the buffer as pixel source; RGBA32F, which
+  // drivers can copy into by rendering; the padding texels are never fetched).
   glBindBuffer(GL_PIXEL_UNPACK_BUFFER, blended_buffer.get());
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
   glBindTexture(GL_TEXTURE_2D, positions_texture.get());
-  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, positions_width, positions_height, GL_RGB, GL_FLOAT,
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, positions_width, positions_height, GL_RGBA, GL_FLOAT,
                   nullptr);
   glBindBuffer(GL_PIXEL_UNPACK_BUFFER, 0);
-  // Normals into the second half.
+  // Normals after the (padded) positions.
   glUseProgram(normal_program.get());
   glActiveTexture(GL_TEXTURE1);
   glBindTexture(GL_TEXTURE_2D, rings_texture.get());
@@ -354,7 +359,8 @@ void Renderer::State::blend_on_gpu() {
   set(normal_program.get(), "u_positions", 0);
   set(normal_program.get(), "u_rings", 1);
   glBindVertexArray(normal_vao.get());
-  glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get(), bytes, bytes);
+  glBindBufferRange(GL_TRANSFORM_FEEDBACK_BUFFER, 0, blended_buffer.get(),
+                    static_cast<GLintptr>(normals_offset), normal_bytes);
   glBeginTransformFeedback(GL_POINTS);
   glDrawArrays(GL_POINTS, 0, static_cast<GLsizei>(V));
   glEndTransformFeedback();

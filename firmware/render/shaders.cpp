@@ -36,7 +36,7 @@ std::string blend_vertex(int blend_groups) {
   return std::string(kHeader) + slot_inputs(blend_groups) + R"(
 layout(location = 0) in vec3 a_position;  // rest, model space
 uniform highp sampler2D u_transforms;
-out vec3 tf_position;  // captured by transform feedback
+out vec4 tf_position;  // captured by transform feedback (w = 1: RGBA texels for the copy)
 
 void accumulate(uvec4 slots, inout vec4 r0, inout vec4 r1, inout vec4 r2, inout float total) {
   for (int k = 0; k < 4; ++k) {
@@ -59,7 +59,7 @@ void main() {
   // The weights were quantized to 16 bits: renormalize so they sum to 1 again.
   float s = total > 0.0 ? 1.0 / total : 0.0;
   vec4 q = vec4(a_position, 1.0);
-  tf_position = s * vec3(dot(r0, q), dot(r1, q), dot(r2, q));
+  tf_position = vec4(s * vec3(dot(r0, q), dot(r1, q), dot(r2, q)), 1.0);
   gl_Position = vec4(0.0, 0.0, 0.0, 1.0);
 }
 )";
