@@ -595,8 +595,10 @@ void read_kinect(Reader& r, const toml::table& t, Kinect& k) {
       r.error(r.at(*t.get("source")),
               fmt::format("'source' is \"{}\" (expected \"device\" or \"replay\")", *v));
   }
-  if (auto p = r.path(t, "replay", k.source == "replay", "[kinect] with source = \"replay\""))
+  if (auto p = r.path(t, "replay", k.source == "replay", "[kinect] with source = \"replay\"")) {
     k.replay = *p;
+    k.replay_where = r.at(*t.get("replay"));
+  }
   if (auto v = r.integer(t, "device_index", 0, 15, false, "[kinect]"))
     k.device_index = static_cast<int>(*v);
   if (auto v = r.number(t, "tilt", -27, 27, false, "[kinect]")) k.tilt_degrees = *v;

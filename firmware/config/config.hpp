@@ -182,6 +182,7 @@ struct Display {
 struct Kinect {
   std::string source = "device";  // "device" | "replay"
   std::filesystem::path replay;   // a fakenect dump folder (source = "replay"), resolved
+  Where replay_where;             // the 'replay' value
   int device_index = 0;
   double tilt_degrees = 0;
   double lost_seconds = 0.5;  // no skeleton for this long = the user is lost

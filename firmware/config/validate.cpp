@@ -71,7 +71,21 @@ void check_preset(const Preset& preset, const Character& /*character*/, Diagnost
   }
 }
 
+void check_kinect(const Kinect& kinect, Diagnostics& diag) {
+  if (kinect.source != "replay" || kinect.replay.empty()) return;
+  std::error_code ec;
+  if (!std::filesystem::is_directory(kinect.replay, ec))
+    diag.error(kinect.replay_where,
+               fmt::format("replay folder {} does not exist (expected a fakenect dump folder, as "
+                           "`mimic record` writes)", kinect.replay.string()));
+  else if (!std::filesystem::is_regular_file(kinect.replay / "INDEX.txt", ec))
+    diag.error(kinect.replay_where,
+               fmt::format("replay folder {} has no INDEX.txt (expected a fakenect dump folder, "
+                           "as `mimic record` writes)", kinect.replay.string()));
+}
+
 void check_appliance(const Appliance& appliance, Diagnostics& diag) {
+  check_kinect(appliance.kinect, diag);
   for (const auto& ac : appliance.characters) {
     check_character(ac.character, diag);
     for (const auto& p : ac.presets) check_preset(p, ac.character, diag);

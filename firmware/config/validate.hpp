@@ -32,7 +32,11 @@ CharacterCheck check_character(const Character& character, Diagnostics& diag);
 // the reader already checked: names, anchors, duplicates.)
 void check_preset(const Preset& preset, const Character& character, Diagnostics& diag);
 
-// The appliance: check_character and check_preset for every character and preset it names.
+// The Kinect settings: with source = "replay", the dump folder present with its INDEX.txt.
+void check_kinect(const Kinect& kinect, Diagnostics& diag);
+
+// The appliance: check_kinect, and check_character and check_preset for every character and
+// preset it names.
 void check_appliance(const Appliance& appliance, Diagnostics& diag);
 
 }  // namespace mimic::config

@@ -132,6 +132,7 @@ void run_check(const CheckArgs& args) {
       break;
     default: {  // an appliance, or something unreadable that read_appliance will describe
       const auto a = config::read_appliance(args.config, options, diag);
+      config::check_kinect(a.kinect, diag);
       for (const auto& ac : a.characters) {
         check_character_fully(ac.character, ac.presets, diag);
         presets += static_cast<int>(ac.presets.size());

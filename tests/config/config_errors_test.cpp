@@ -481,6 +481,31 @@ TEST_F(ValidationErrors, AutoRankBeyondTheExtremities) {
                         "{})", n, n));
 }
 
+TEST_F(ValidationErrors, ReplayFolder) {
+  test::write_text(dir_ / "blob.toml", kCharacter);
+  auto check_appliance_text = [&](const std::string& text) {
+    const fs::path file = test::write_text(dir_ / "mimic.toml", text);
+    Diagnostics d;
+    const Appliance a = read_appliance(file, options(), d);
+    d.items.clear();  // the character has no presets: not what this test is about
+    check_kinect(a.kinect, d);
+    return diagnostics_in(d, file);
+  };
+  const std::string head = "[[character]]\nfile = \"blob.toml\"\n[kinect]\nsource = \"replay\"\n";
+  EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"),
+            fmt::format("5:10: replay folder {} does not exist (expected a fakenect dump folder, as "
+                        "`mimic record` writes)", (dir_ / "dump").string()));
+  fs::create_directories(dir_ / "dump");
+  EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"),
+            fmt::format("5:10: replay folder {} has no INDEX.txt (expected a fakenect dump folder, "
+                        "as `mimic record` writes)", (dir_ / "dump").string()));
+  test::write_text(dir_ / "dump" / "INDEX.txt", "");
+  EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"), "");
+  EXPECT_EQ(check_appliance_text("[[character]]\nfile = \"blob.toml\"\n[kinect]\n"
+                                 "replay = \"nowhere\"\n"),
+            "") << "only checked when the source is the replay";
+}
+
 TEST_F(ValidationErrors, PresetMeaningless) {
   const fs::path cf = test::write_text(dir_ / "blob.toml", kCharacter);
   Diagnostics d;
