@@ -29,8 +29,10 @@ struct ToolRun {
 };
 
 ToolRun run(const std::string& arguments, const std::string& environment = "") {
-  const std::string command =
-      fmt::format("{} EGL_LOG_LEVEL=fatal {} {} 2>&1", environment, MIMIC_TOOL, arguments);
+  // Mesa keeps allocations for the life of the process: under ASan builds, LeakSanitizer would
+  // fail the tool at exit for them.
+  const std::string command = fmt::format("{} EGL_LOG_LEVEL=fatal ASAN_OPTIONS=detect_leaks=0 {} {} 2>&1",
+                                          environment, MIMIC_TOOL, arguments);
   ToolRun r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
