@@ -1,8 +1,11 @@
 #include "firmware/deform/arap_reference.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstring>
+#include <exception>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <Eigen/SparseCholesky>
@@ -52,43 +55,64 @@ Sparse centroid_operator(std::span<const Handle> handles, int n) {
   return Phi;
 }
 
+// Runs body(begin, end, part) over [0, n) in two halves, the second on a helper thread (the
+// reference runs ~1000 iterations of two per-vertex passes; CI and this machine have 2 cores).
+template <typename Body>
+void two_halves(int n, const Body& body) {
+  std::exception_ptr failure;
+  std::thread helper([&] {
+    try {
+      body(n / 2, n, 1);
+    } catch (...) {
+      failure = std::current_exception();
+    }
+  });
+  body(0, n / 2, 0);
+  helper.join();
+  if (failure) std::rethrow_exception(failure);
+}
+
 // Local step: one-ring rotations of X (3 #V by 3) and the ARAP energy of X with them.
 double local_step(const TriMesh& rest, const ArapSpokes& s, const Vertices& X,
                   Eigen::MatrixX3d& R) {
-  double energy = 0.0;
-  for (int i = 0; i < rest.vertex_count(); ++i) {
-    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-    for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
-      const int j = s.neighbor(k);
-      const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
-      const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
-      a.noalias() += s.weight(k) * d * e.transpose();
+  std::array<double, 2> energy{0.0, 0.0};
+  two_halves(rest.vertex_count(), [&](int begin, int end, int part) {
+    for (int i = begin; i < end; ++i) {
+      Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+      for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
+        const int j = s.neighbor(k);
+        const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
+        const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
+        a.noalias() += s.weight(k) * d * e.transpose();
+      }
+      const Eigen::Matrix3d Ri = fit_rotation(a);
+      R.block<3, 3>(3 * i, 0) = Ri;
+      for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
+        const int j = s.neighbor(k);
+        const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
+        const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
+        energy[static_cast<std::size_t>(part)] += s.weight(k) * (d - Ri * e).squaredNorm();
+      }
     }
-    const Eigen::Matrix3d Ri = fit_rotation(a);
-    R.block<3, 3>(3 * i, 0) = Ri;
-    for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
-      const int j = s.neighbor(k);
-      const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
-      const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
-      energy += s.weight(k) * (d - Ri * e).squaredNorm();
-    }
-  }
-  return energy;
+  });
+  return energy[0] + energy[1];
 }
 
 // Global step right-hand side: b_i = sum_j w_ij / 2 (R_i + R_j) (x_i - x_j), #V by 3.
 Eigen::MatrixX3d rotated_edges(const TriMesh& rest, const ArapSpokes& s,
                                const Eigen::MatrixX3d& R) {
   Eigen::MatrixX3d b = Eigen::MatrixX3d::Zero(rest.vertex_count(), 3);
-  for (int i = 0; i < rest.vertex_count(); ++i) {
-    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-    for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
-      const int j = s.neighbor(k);
-      const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
-      sum += 0.5 * s.weight(k) * (R.block<3, 3>(3 * i, 0) + R.block<3, 3>(3 * j, 0)) * e;
+  two_halves(rest.vertex_count(), [&](int begin, int end, int) {
+    for (int i = begin; i < end; ++i) {
+      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+      for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
+        const int j = s.neighbor(k);
+        const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
+        sum += 0.5 * s.weight(k) * (R.block<3, 3>(3 * i, 0) + R.block<3, 3>(3 * j, 0)) * e;
+      }
+      b.row(i) = sum.transpose();
     }
-    b.row(i) = sum.transpose();
-  }
+  });
   return b;
 }
 
