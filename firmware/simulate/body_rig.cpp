@@ -18,6 +18,7 @@ using Vec3 = Eigen::Vector3d;
 // Anthropometric heights as fractions of stature (Drillis & Contini 1966).
 constexpr double kShoulderHeight = 0.818, kHipHeight = 0.51, kHipCenterHeight = 0.53,
                  kKneeHeight = 0.285, kAnkleHeight = 0.045, kHeadHeight = 0.935;
+constexpr int kSmoothingIterations = 12;  // weight smoothing over the surface (about 12 edges' reach)
 // Arm segment lengths (upper arm, forearm, to the Kinect hand point) as fractions of stature.
 constexpr double kUpperArm = 0.186, kForearm = 0.146, kHandPoint = 0.05, kHandLength = 0.108;
 
@@ -215,8 +216,8 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
     (rig.V.rowwise() - rig.joints.row(j)).rowwise().squaredNorm().minCoeff(&nearest);
     g_joint[j] = G.distance[nearest];
   }
-  rig.bone.resize(rig.V.rows());
-  rig.weight.resize(rig.V.rows());
+  // Per vertex and bone (#V by kJointCount): first the two nearest bones' weights, then smoothed.
+  Eigen::MatrixXf W = Eigen::MatrixXf::Zero(rig.V.rows(), kJointCount);
   for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
     const Vec3 p = rig.V.row(i), n = N.row(i);
     // Distances to the bones whose surface-distance range admits this vertex.
@@ -253,8 +254,42 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
     }
     if (d1 > 1e299) d1 = nearest, b1 = b_nearest;
     const double r = d2 < 1e299 ? std::pow(d1 / std::max(d2, 1e-9), 8) : 0.0;
-    rig.bone[i] = {static_cast<std::uint8_t>(b1), static_cast<std::uint8_t>(b2)};
-    rig.weight[i] = {static_cast<float>(1 / (1 + r)), static_cast<float>(r / (1 + r))};
+    W(i, b1) += static_cast<float>(1 / (1 + r));
+    W(i, b2) += static_cast<float>(r / (1 + r));
+  }
+  // Where neighbouring vertices chose different pairs of bones the skin would tear when posed:
+  // average each vertex's weights with its neighbours' along the surface a few times (so a hand
+  // resting on the hip still shares nothing with it), then keep the kInfluences largest.
+  std::vector<std::vector<int>> adjacent(rig.V.rows());
+  for (Eigen::Index f = 0; f < rig.F.rows(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      adjacent[rig.F(f, k)].push_back(rig.F(f, (k + 1) % 3));
+      adjacent[rig.F(f, (k + 1) % 3)].push_back(rig.F(f, k));
+    }
+  Eigen::MatrixXf next(W.rows(), W.cols());
+  for (int iteration = 0; iteration < kSmoothingIterations; ++iteration) {
+    for (Eigen::Index i = 0; i < W.rows(); ++i) {
+      Eigen::RowVectorXf mean = Eigen::RowVectorXf::Zero(kJointCount);
+      for (const int j : adjacent[i]) mean += W.row(j);
+      next.row(i) = adjacent[i].empty() ? W.row(i) : (0.5f * W.row(i) + 0.5f * mean / adjacent[i].size()).eval();
+    }
+    W.swap(next);
+  }
+  rig.bone.resize(rig.V.rows());
+  rig.weight.resize(rig.V.rows());
+  for (Eigen::Index i = 0; i < W.rows(); ++i) {
+    std::array<int, kJointCount> order;
+    for (int b = 0; b < kJointCount; ++b) order[b] = b;
+    std::partial_sort(order.begin(), order.begin() + kInfluences, order.end(),
+                      [&](int a, int b) { return W(i, a) > W(i, b); });
+    float sum = 0;
+    for (int k = 0; k < kInfluences; ++k) sum += W(i, order[k]);
+    for (int k = 0; k < kInfluences; ++k) {
+      // Bone 0 (HipCenter's self-loop) never carries weight; an unused slot points at bone 1.
+      const bool used = W(i, order[k]) > 0 && order[k] > 0;
+      rig.bone[i][k] = static_cast<std::uint8_t>(used ? order[k] : 1);
+      rig.weight[i][k] = used ? W(i, order[k]) / sum : 0.0f;
+    }
   }
 }
 
@@ -353,7 +388,10 @@ void skin(const BodyRig& rig, const RigPose& pose, Vertices& out) {
     const Eigen::Vector4d x(rig.V(i, 0), rig.V(i, 1), rig.V(i, 2), 1.0);
     const auto& b = rig.bone[i];
     const auto& w = rig.weight[i];
-    out.row(i) = (w[0] * (M[b[0]] * x) + w[1] * (M[b[1]] * x)).transpose();
+    Eigen::Vector3d y = Eigen::Vector3d::Zero();
+    for (int k = 0; k < kInfluences; ++k)
+      if (w[k] > 0) y += w[k] * (M[b[k]] * x);
+    out.row(i) = y.transpose();
   }
 }
 

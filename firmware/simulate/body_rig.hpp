@@ -2,16 +2,19 @@
 // A human body surface rigged with the 20 Kinect joints, for the simulator: the mesh is brought
 // to a canonical frame (millimetres, y up, feet on y = 0, facing +z, its left on +x), scaled to a
 // height and a girth, the joints are placed inside it from landmarks (extremities, anthropometric
-// heights after Drillis & Contini, local centroids), and every vertex gets automatic weights to
-// the two nearest bones it can see (distance to the bone segment with a smooth (d1/d2)^8 falloff;
-// a bone on the far side of the vertex's own surface is skipped, so the chest does not follow the
-// arm hanging beside it).
+// heights after Drillis & Contini, each arm along the surface path from its fingertip), and every
+// vertex gets automatic weights: the two nearest bones it can see (distance to the bone segment,
+// smooth (d1/d2)^8 falloff; a bone beyond the vertex's own surface, or whose range of surface
+// distance from the pelvis does not include the vertex's, is skipped, so neither the chest nor the
+// hip follows the hand beside it), then smoothed along the surface so the skin does not tear
+// where neighbours chose different bones, keeping the kInfluences largest.
 //
 //   V        #V by 3 rest positions, canonical frame, mm
 //   F        #F by 3 triangles
 //   joints   20 by 3 rest joint positions (core/skeleton.hpp order), mm
-//   bone     #V by 2 bone of each weight: bone b is the segment from kJointParent[b] to b (b >= 1)
-//   weight   #V by 2 weights (sum 1)
+//   bone     #V by kInfluences bone of each weight: bone b is the segment from kJointParent[b] to
+//            b (b >= 1)
+//   weight   #V by kInfluences weights (sum 1; unused slots 0)
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -21,12 +24,14 @@
 
 namespace mimic::simulate {
 
+inline constexpr int kInfluences = 4;  // bones weighting each vertex
+
 struct BodyRig {
   geometry::Vertices V;
   geometry::Faces F;
   KinectJoints joints = KinectJoints::Zero();
-  std::vector<std::array<std::uint8_t, 2>> bone;
-  std::vector<std::array<float, 2>> weight;
+  std::vector<std::array<std::uint8_t, kInfluences>> bone;
+  std::vector<std::array<float, kInfluences>> weight;
 };
 
 struct BodyOptions {

@@ -42,16 +42,47 @@ TEST(BodyRig, JointsSitInsideTheBodyAtHumanProportions) {
     // The body's left is +x in the rig's frame.
     EXPECT_GT(at(rig.joints, sh).x() * (s ? -1 : 1), 0.05 * H);
   }
-  // Every vertex is weighted to two bones, the weights summing to 1.
-  for (std::size_t i = 0; i < rig.weight.size(); i += 97) {
-    EXPECT_NEAR(rig.weight[i][0] + rig.weight[i][1], 1.0f, 1e-5f);
-    EXPECT_GE(rig.bone[i][0], 1);
+  // Every vertex is weighted to at most kInfluences bones, the weights summing to 1, the largest
+  // first.
+  for (std::size_t i = 0; i < rig.weight.size(); ++i) {
+    float sum = 0;
+    for (int k = 0; k < kInfluences; ++k) sum += rig.weight[i][k];
+    ASSERT_NEAR(sum, 1.0f, 1e-5f) << "vertex " << i;
+    ASSERT_GE(rig.weight[i][0], rig.weight[i][1]);
+    ASSERT_GE(rig.bone[i][0], 1);
   }
   // The rest pose skins to the rest mesh.
   const RigPose rest = pose_rig(rig, rig.joints);
   geometry::Vertices out;
   skin(rig, rest, out);
   EXPECT_LT((out - rig.V).cwiseAbs().maxCoeff(), 1e-3);
+}
+
+// Posed by each of Debian's clips, the skin does not tear: no edge of the mesh stretches past 4
+// times its rest length and 5 cm (neighbours weighted to unrelated bones would).
+TEST(BodyRig, SkinDoesNotTearWhenPosed) {
+  const BodyRig rig = rig_body(test::man(), {});
+  for (const char* name : {"01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh"}) {
+    const BvhClip clip = read_bvh(test::bvh_path(name));
+    SceneOptions o;
+    o.noise = false;
+    KinectSimulator sim(clip, test::man(), o);
+    SimulatedFrame f;
+    int torn = 0;
+    for (int k = 0; k < std::min(sim.frame_count(), 300); k += 25) {
+      sim.render(k, f);
+      const RigPose pose = pose_rig(rig, f.truth);
+      geometry::Vertices out;
+      skin(rig, pose, out);
+      for (Eigen::Index t = 0; t < rig.F.rows(); ++t)
+        for (int e = 0; e < 3; ++e) {
+          const int i = rig.F(t, e), j = rig.F(t, (e + 1) % 3);
+          const double rest = (rig.V.row(i) - rig.V.row(j)).norm(), posed = (out.row(i) - out.row(j)).norm();
+          torn += posed > 50 && posed > 4 * rest;
+        }
+    }
+    EXPECT_LE(torn, 20) << name;  // a few creases at armpits and groin are linear blend skinning's
+  }
 }
 
 TEST(BodyRig, RefusesOutOfRangeHeightAndGirth) {
