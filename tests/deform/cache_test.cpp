@@ -1,5 +1,7 @@
 #include "firmware/deform/cache.hpp"
 
+#include <unistd.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <xxhash.h>
@@ -27,8 +29,18 @@ constexpr std::size_t kHeaderChecksumAt = 120, kTableAt = 128, kEntryBytes = 88,
 struct Fixture {
   mimic::geometry::TriMesh mesh = mimic::test::standing_torus(48, 12);
   ReducedSpace space;
-  fs::path dir = fs::path(::testing::TempDir());
+  // One directory per process: ctest -j runs these tests as parallel processes.
+  fs::path dir = make_dir();
   fs::path mesh_file = dir / "torus.off";
+  static fs::path make_dir() {
+    const fs::path d = fs::path(::testing::TempDir()) / ("mimic-cache-test-" + std::to_string(getpid()));
+    fs::create_directories(d);
+    return d;
+  }
+  ~Fixture() {
+    std::error_code ec;
+    fs::remove_all(dir, ec);
+  }
   CacheInfo info;
   std::vector<std::byte> bytes;
   Fixture() {

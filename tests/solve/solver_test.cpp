@@ -1,5 +1,7 @@
 // The reduced solvers (firmware/deform/solver.hpp) on a small baked mesh: rest pose, handles
 // reaching targets, rigid motions, the cache sections and bad input.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -25,7 +27,8 @@ class Solvers : public ::testing::TestWithParam<const char*> {
   static void SetUpTestSuite() {
     mesh_ = new geometry::TriMesh(testing::elongated_sphere(4));
     path_ = new std::filesystem::path(std::filesystem::path(MIMIC_BINARY_DIR) / "tests" /
-                                      "solve" / "ellipsoid-test.mimic");
+                                      "solve" /
+                                      ("ellipsoid-test-" + std::to_string(getpid()) + ".mimic"));
     std::filesystem::create_directories(path_->parent_path());
     bake(*mesh_, ReducedSpaceOptions{}, 1234, *path_);
     cache_ = new CharacterCache(CharacterCache::open(*path_));
@@ -137,13 +140,13 @@ TEST(ScriptedRun, ReportsEveryKeyPoseForBothSolvers) {
   const geometry::TriMesh mesh = testing::elongated_sphere(3);
   const std::filesystem::path dir = std::filesystem::path(MIMIC_BINARY_DIR) / "tests" / "solve";
   std::filesystem::create_directories(dir);
-  const std::filesystem::path path = dir / "scripted-test.mimic";
+  const std::filesystem::path path = dir / ("scripted-test-" + std::to_string(getpid()) + ".mimic");
   bake(mesh, ReducedSpaceOptions{}, 99, path);
   const CharacterCache cache = CharacterCache::open(path);
   const std::vector<Handle> handles = extremity_handles(mesh, 4);
   ScriptedRunOptions options;
   options.frames = 16;
-  options.reference_dir = dir / "scripted-test.ref";
+  options.reference_dir = dir / ("scripted-test-" + std::to_string(getpid()) + ".ref");
   for (const char* solver : {"paper", "arap"}) {
     const ScriptedRun run = run_scripted(cache, mesh, solver, handles, options);
     ASSERT_EQ(run.poses.size(), 3u);
@@ -162,7 +165,7 @@ TEST(ScriptedRun, ReportsEveryKeyPoseForBothSolvers) {
   const ScriptedRun times = run_scripted(cache, mesh, "arap", handles, options);
   EXPECT_TRUE(times.poses.empty());
   EXPECT_EQ(times.solve_ms.size(), 16u);
-  std::filesystem::remove_all(dir / "scripted-test.ref");
+  std::filesystem::remove_all(dir / ("scripted-test-" + std::to_string(getpid()) + ".ref"));
   std::filesystem::remove(path);
 }
 
