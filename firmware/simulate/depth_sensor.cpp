@@ -12,8 +12,9 @@ using capture::kDepthWidth;
 
 constexpr float kGrazingStart = 0.26f;            // cos 75 degrees: holes begin
 constexpr float kGrazingAll = 0.12f;              // cos 83 degrees: all holes
-constexpr float kErodeProbability = 0.5f;
-constexpr float kCorrelatedShare = 0.6f;  // of the noise variance (see sense_depth)
+constexpr float kErodeProbability = 0.5f;        // a near surface's boundary pixel
+constexpr float kErodeSecondProbability = 0.25f;  // the pixel next to it
+constexpr float kCorrelatedShare = 0.8f;  // of the noise variance (see sense_depth)
 constexpr float kNoiseScale = 1.425e-6f;  // capture::axial_noise_sigma_mm(z) = kNoiseScale z^2
 constexpr float kDisparityOffset = static_cast<float>(capture::kDisparityOffset);
 constexpr float kInverseDisparityScale = static_cast<float>(1.0 / capture::kDisparityScale);
@@ -97,13 +98,16 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera, const D
         const float pz = projector.z[v * kDepthWidth + pu];
         if (pz > 0 && pz < depth - std::max(15.0f, 0.01f * depth)) continue;
       }
-      // Eroded edges: a pixel on the boundary of a near surface drops out now and then.
-      bool boundary = false;
-      for (const int j : {i - 1, i + 1, i - kDepthWidth, i + kDepthWidth}) {
-        if (j < 0 || j >= kDepthPixels) continue;
-        if (z[j] == 0 || z[j] > depth * 1.05f + 50) boundary = true;
-      }
+      // Eroded edges: a pixel on the boundary of a near surface drops out now and then, the next
+      // one in less often (the block matcher's window straddles the edge).
+      const auto beyond = [&](int j) {
+        return j >= 0 && j < kDepthPixels && (z[j] == 0 || z[j] > depth * 1.05f + 50);
+      };
+      const bool boundary = beyond(i - 1) || beyond(i + 1) || beyond(i - kDepthWidth) || beyond(i + kDepthWidth);
+      const bool second = !boundary && (beyond(i - 2) || beyond(i + 2) || beyond(i - 2 * kDepthWidth) ||
+                                        beyond(i + 2 * kDepthWidth));
       if (boundary && rng.uniform() < kErodeProbability) continue;
+      if (second && rng.uniform() < kErodeSecondProbability) continue;
       const float grazing = 1.0f + 2.0f * (1.0f - cosine) * (1.0f - cosine);
       const float n = a * scratch.smooth[i] + b * rng.normal();
       const float noisy = depth + kNoiseScale * depth * depth * grazing * n;

@@ -7,9 +7,10 @@
 //     behind a nearer surface gets no speckle, so no reading: a band of holes beside near objects'
 //     edges, fx b (1/z_near - 1/z_far) columns wide, on their left in the image;
 //   - grazing incidence: readings thin out past 75 degrees and vanish past 83;
-//   - eroded edges: a pixel on a near surface's boundary drops out with probability 1/2;
+//   - eroded edges: a pixel on a near surface's boundary drops out with probability 1/2, the next
+//     one in with 1/4;
 //   - axial noise 1.425e-6 z^2 mm (1 sigma; Khoshelham & Elberink 2012), more at grazing angles,
-//     spatially correlated like the block matching it comes from (60 % of the variance shared over
+//     spatially correlated like the block matching it comes from (80 % of the variance shared over
 //     3x3 pixels), then quantized to the disparity step (0.00307 z^2 m).
 // noise = false keeps only range and quantization (exact depth).
 #include <cstdint>
