@@ -19,7 +19,7 @@ if(TARGET mimic)
   mimic_add_test(test_check_shipped
     SOURCES check_shipped_test.cpp
     DEPS mimic_config_test_support fmt::fmt
-    LABELS "host;slow")
+    LABELS slow)  # (inside if(TARGET mimic): a host build)
   add_dependencies(test_check_shipped mimic)
   if(TARGET mimic_render)  # its PNG reader reads the sheet back
     mimic_add_test(test_sheet_tool
