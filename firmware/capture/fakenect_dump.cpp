@@ -1,9 +1,14 @@
 #include "firmware/capture/fakenect_dump.hpp"
 
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <system_error>
+
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <fmt/format.h>
 
@@ -225,10 +230,44 @@ DumpWriter::DumpWriter(fs::path dir, bool overwrite) : dir_(std::move(dir)) {
   }
 }
 
+namespace {
+
+// A data file appears whole or not at all (temporary file, then rename) but is not synced on its
+// own: flush() syncs the folder's filesystem once before INDEX.txt names the files, which keeps a
+// 30 Hz dump cheap (four fsyncs a frame cost more than rendering one).
+void write_file_unsynced(const fs::path& path, const std::string& bytes) {
+  std::string tmpl = path.parent_path().string() + "/." + path.filename().string() + ".tmp-XXXXXX";
+  const int fd = ::mkstemp(tmpl.data());
+  if (fd < 0) throw error_at(path.string(), std::string("cannot create a temporary file: ") + std::strerror(errno));
+  const char* data = bytes.data();
+  std::size_t left = bytes.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const std::string why = std::strerror(errno);
+      ::close(fd);
+      ::unlink(tmpl.c_str());
+      throw error_at(path.string(), "write failed: " + why);
+    }
+    data += n;
+    left -= static_cast<std::size_t>(n);
+  }
+  ::fchmod(fd, 0644);
+  if (::close(fd) != 0 || ::rename(tmpl.c_str(), path.c_str()) != 0) {
+    const std::string why = std::strerror(errno);
+    ::unlink(tmpl.c_str());
+    throw error_at(path.string(), "close/rename failed: " + why);
+  }
+}
+
+}  // namespace
+
 void DumpWriter::add(char type, double wallclock, std::uint32_t timestamp,
                      const std::string& bytes) {
   const std::string name = dump_file_name(type, wallclock, timestamp);
-  write_file_atomic(dir_ / name, bytes);
+  write_file_unsynced(dir_ / name, bytes);
+  unsynced_ = true;
   index_ += name;
   index_ += '\n';
 }
@@ -251,6 +290,18 @@ void DumpWriter::add_accel(double wallclock, std::uint32_t timestamp, const Acce
   add('a', wallclock, timestamp, accel_file_bytes(a));
 }
 
-void DumpWriter::flush() { write_file_atomic(dir_ / "INDEX.txt", index_); }
+void DumpWriter::flush() {
+  if (unsynced_) {
+    const int fd = ::open(dir_.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0 || ::syncfs(fd) != 0) {
+      const std::string why = std::strerror(errno);
+      if (fd >= 0) ::close(fd);
+      throw error_at(dir_.string(), "cannot sync the dump's files: " + why);
+    }
+    ::close(fd);
+    unsynced_ = false;
+  }
+  write_file_atomic(dir_ / "INDEX.txt", index_);
+}
 
 }  // namespace mimic::capture

@@ -49,9 +49,9 @@ std::string accel_file_bytes(const AccelSample& a);
 // Validates every file a dump lists; returns its index. Throws on the first bad file.
 DumpIndex validate_dump(const std::filesystem::path& dir);
 
-// Writes a dump as fakenect-record does. Every data file is written atomically before its line
-// enters INDEX.txt; INDEX.txt itself is rewritten atomically by flush() (and finish()), so a dump
-// interrupted at any point is a valid, shorter dump.
+// Writes a dump as fakenect-record does. Every data file is written atomically (whole or not at
+// all) and synced to disk before its line enters INDEX.txt; INDEX.txt itself is rewritten
+// atomically by flush() (and finish()), so a dump interrupted at any point is a valid, shorter dump.
 class DumpWriter {
  public:
   // Creates `dir` if needed. Refuses a folder that already holds an INDEX.txt unless `overwrite`,
@@ -72,6 +72,7 @@ class DumpWriter {
   std::filesystem::path dir_;
   std::string index_;
   int depth_count_ = 0;
+  bool unsynced_ = false;  // data files written since the last sync
 };
 
 // "d-1483969352.713901-1561987260.pgm" from its parts (fakenect-record's "%c-%f-%u.%s").
