@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -29,6 +30,9 @@ struct Sample {
   const char* name;
   double arap_ratio_bound;
 };
+
+// gtest prints a parameter in the test's listing; without this it dumps the struct's bytes.
+void PrintTo(const Sample& sample, std::ostream* os) { *os << sample.name; }
 
 class SampleQuality : public ::testing::TestWithParam<Sample> {};
 
