@@ -47,7 +47,7 @@ struct RenderArgs {
   std::string truth;
   std::string size = "1280x720";
   std::string output;
-  std::string solver = "paper";
+  std::string solver = "arap";
   int iterations = deform::SolverOptions{}.iterations;
   bool cpu = false;
   int samples = 4;
@@ -315,7 +315,8 @@ void register_render(CLI::App& app) {
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT (default 1280x720)");
   cmd->add_option("-o,--output", args->output, "frame.png, or DIR/ for one PNG per frame")
       ->required();
-  cmd->add_option("--solver", args->solver, "Reduced solver: paper or arap (default paper)")
+  cmd->add_option("--solver", args->solver,
+                  "Reduced solver: arap (default; beats paper on every measured pose) or paper")
       ->check(CLI::IsMember({"paper", "arap"}));
   cmd->add_option("--iterations", args->iterations, "Solver iterations a frame")
       ->check(CLI::Range(1, 100));
