@@ -206,7 +206,7 @@ struct Appliance {
   Logging logging;
   Buttons buttons;
   std::vector<ApplianceCharacter> characters;  // in button order
-  std::string solver = "paper";                // deform::make_solver's name
+  std::string solver = "arap";                 // deform::make_solver's name
   int solver_iterations = 8;
 };
 
