@@ -65,10 +65,14 @@ Eigenfields eigenfields(const Eigen::SparseMatrix<double>& L, const Eigen::Spars
   const double sigma = -1e-2 / area;
   ShiftInvertLdlt op(A, M);
   Spectra::SparseSymMatProd<double> bop(M);
-  const int ncv = static_cast<int>(std::min<Eigen::Index>(n, std::max(2 * wanted + 1, 40)));
+  // A few more pairs than wanted: single-vector Lanczos resolves a repeated eigenvalue (a
+  // symmetric shape's) only through round-off, and the copies it finds last sit at the end of the
+  // converged set; asking for spare pairs keeps every copy of the wanted ones.
+  const int asked = static_cast<int>(std::min<Eigen::Index>(n - 1, wanted + 4));
+  const int ncv = static_cast<int>(std::min<Eigen::Index>(n, std::max(2 * asked + 1, 40)));
   Spectra::SymGEigsShiftSolver<ShiftInvertLdlt, Spectra::SparseSymMatProd<double>,
                                Spectra::GEigsMode::ShiftInvert>
-      solver(op, bop, wanted, ncv, sigma);
+      solver(op, bop, asked, ncv, sigma);
   // A fixed start vector (Spectra's default is random with a fixed seed; be explicit).
   const Eigen::VectorXd start = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);
   solver.init(start.data());
@@ -78,8 +82,8 @@ Eigenfields eigenfields(const Eigen::SparseMatrix<double>& L, const Eigen::Spars
   const Eigen::VectorXd values = solver.eigenvalues();  // ascending (SmallestAlge)
   const Eigen::MatrixXd vectors = solver.eigenvectors();
   Eigenfields out;
-  out.eigenvalues = values.tail(count);
-  out.E = vectors.rightCols(count);
+  out.eigenvalues = values.segment(1, count);  // the constant one (values(0)) dropped
+  out.E = vectors.middleCols(1, count);
   fix_signs(out.E);
   return out;
 }
