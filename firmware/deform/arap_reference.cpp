@@ -78,14 +78,7 @@ double local_step(const TriMesh& rest, const ArapSpokes& s, const Vertices& X,
   std::array<double, 2> energy{0.0, 0.0};
   two_halves(rest.vertex_count(), [&](int begin, int end, int part) {
     for (int i = begin; i < end; ++i) {
-      Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-      for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
-        const int j = s.neighbor(k);
-        const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
-        const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
-        a.noalias() += s.weight(k) * d * e.transpose();
-      }
-      const Eigen::Matrix3d Ri = fit_rotation(a);
+      const Eigen::Matrix3d Ri = fit_rotation(one_ring_covariance(rest, s, X, i));
       R.block<3, 3>(3 * i, 0) = Ri;
       for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
         const int j = s.neighbor(k);

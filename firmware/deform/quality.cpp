@@ -49,6 +49,18 @@ ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& L) {
   return s;
 }
 
+Eigen::Matrix3d one_ring_covariance(const TriMesh& rest, const ArapSpokes& s, const Vertices& X,
+                                    int i) {
+  Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
+  for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
+    const int j = s.neighbor(k);
+    const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
+    const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
+    a.noalias() += s.weight(k) * d * e.transpose();
+  }
+  return a;
+}
+
 namespace {
 
 void check_same_size(const TriMesh& rest, const Vertices& X, const char* what) {
@@ -62,14 +74,7 @@ void check_same_size(const TriMesh& rest, const Vertices& X, const char* what) {
 Eigen::MatrixX3d one_ring_covariances(const TriMesh& rest, const ArapSpokes& s, const Vertices& X) {
   Eigen::MatrixX3d A = Eigen::MatrixX3d::Zero(3 * rest.vertex_count(), 3);
   for (int i = 0; i < rest.vertex_count(); ++i) {
-    Eigen::Matrix3d a = Eigen::Matrix3d::Zero();
-    for (int k = s.offset(i); k < s.offset(i + 1); ++k) {
-      const int j = s.neighbor(k);
-      const Eigen::Vector3d e = (rest.V.row(i) - rest.V.row(j)).transpose();
-      const Eigen::Vector3d d = (X.row(i) - X.row(j)).transpose();
-      a.noalias() += s.weight(k) * d * e.transpose();
-    }
-    A.block<3, 3>(3 * i, 0) = a;
+    A.block<3, 3>(3 * i, 0) = one_ring_covariance(rest, s, X, i);
   }
   return A;
 }

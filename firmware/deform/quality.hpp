@@ -30,6 +30,11 @@ ArapSpokes arap_spokes(const geometry::TriMesh& rest);
 // The same from the rest mesh's cotangent matrix (geometry::cotangent_matrix), when it is at hand.
 ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& cotangent);
 
+// The one-ring covariance of vertex i: sum_j w_ij (x'_i - x'_j) (x_i - x_j)^T, whose polar
+// rotation is vertex i's best-fit rotation (the ARAP local step).
+Eigen::Matrix3d one_ring_covariance(const geometry::TriMesh& rest, const ArapSpokes& spokes,
+                                    const geometry::Vertices& X, int i);
+
 // Best-fit rotations per vertex: R_i = argmin sum_j w_ij |x'_i - x'_j - R (x_i - x_j)|^2, the
 // rotations of the one-rings. Output R: #V 3x3 matrices, stacked 3 #V by 3.
 Eigen::MatrixX3d best_fit_rotations(const geometry::TriMesh& rest, const ArapSpokes& spokes,
