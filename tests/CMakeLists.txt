@@ -7,7 +7,7 @@ include(GoogleTest)
 set(MIMIC_SAMPLES_DIR ${CMAKE_BINARY_DIR}/samples CACHE PATH "Sample meshes fetched at build time")
 get_filename_component(MIMIC_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 
-# mimic_add_test(NAME SOURCES ... DEPS ... [LABELS ...] [TIMEOUT s])
+# mimic_add_test(NAME SOURCES ... DEPS ... [LABELS label] [TIMEOUT s])
 function(mimic_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
@@ -22,11 +22,15 @@ function(mimic_add_test name)
     set(ARG_TIMEOUT 300)
   endif()
   # PROPERTIES is a flat key/value list: an empty LABELS value would vanish (and shift the pairs),
-  # and a list of labels must keep its semicolons escaped through gtest_discover_tests.
+  # and gtest_discover_tests splits a list of labels into stray arguments: one label at most
+  # ("slow" is excluded on the cross presets as well as under ASan, so none needs two).
+  list(LENGTH ARG_LABELS label_count)
+  if(label_count GREATER 1)
+    message(FATAL_ERROR "mimic_add_test(${name}): one label at most, got '${ARG_LABELS}'")
+  endif()
   set(properties TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
-    string(REPLACE ";" "\\;" labels "${ARG_LABELS}")
-    list(APPEND properties LABELS "${labels}")
+    list(APPEND properties LABELS ${ARG_LABELS})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
