@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 #include <queue>
+#include <span>
 #include <utility>
 
 #include <Eigen/Geometry>
@@ -59,14 +60,18 @@ Graph edge_graph(const TriMesh& mesh) {
   return g;
 }
 
-// Lowers `dist` from `source` wherever that shortens it (a pruned Dijkstra: regions closer to
+// Lowers `dist` from the sources wherever that shortens it (a pruned Dijkstra: regions closer to
 // earlier sources are not revisited, so farthest-point sampling stays near O(#V log #V)).
-// Stops expanding beyond `limit`.
-void relax_from(const Graph& g, int source, std::vector<double>& dist, double limit) {
+// Stops expanding beyond `limit`. With `region`, a vertex reached takes the region of the vertex
+// it was reached from (the sources' regions set by the caller): a geodesic Voronoi partition.
+void relax_from(const Graph& g, std::span<const int> sources, std::vector<double>& dist,
+                double limit, Eigen::VectorXi* region = nullptr) {
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-  dist[static_cast<std::size_t>(source)] = 0.0;
-  queue.emplace(0.0, source);
+  for (const int source : sources) {
+    dist[static_cast<std::size_t>(source)] = 0.0;
+    queue.emplace(0.0, source);
+  }
   while (!queue.empty()) {
     const auto [d, v] = queue.top();
     queue.pop();
@@ -77,10 +82,15 @@ void relax_from(const Graph& g, int source, std::vector<double>& dist, double li
       const double nd = d + g.length[static_cast<std::size_t>(k)];
       if (nd < dist[static_cast<std::size_t>(u)]) {
         dist[static_cast<std::size_t>(u)] = nd;
+        if (region != nullptr) (*region)(u) = (*region)(v);
         queue.emplace(nd, u);
       }
     }
   }
+}
+
+void relax_from(const Graph& g, int source, std::vector<double>& dist, double limit) {
+  relax_from(g, std::span<const int>(&source, 1), dist, limit);
 }
 
 int argmax(const std::vector<double>& d) {
@@ -112,31 +122,11 @@ std::vector<int> farthest_point_samples(const TriMesh& mesh, int count) {
 
 Eigen::VectorXi geodesic_voronoi(const TriMesh& mesh, const std::vector<int>& seeds) {
   const Graph g = edge_graph(mesh);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   std::vector<double> dist(static_cast<std::size_t>(mesh.vertex_count()),
                            std::numeric_limits<double>::infinity());
   Eigen::VectorXi region = Eigen::VectorXi::Constant(mesh.vertex_count(), -1);
-  for (std::size_t s = 0; s < seeds.size(); ++s) {
-    dist[static_cast<std::size_t>(seeds[s])] = 0.0;
-    region(seeds[s]) = static_cast<int>(s);
-    queue.emplace(0.0, seeds[s]);
-  }
-  while (!queue.empty()) {
-    const auto [d, v] = queue.top();
-    queue.pop();
-    if (d > dist[static_cast<std::size_t>(v)]) continue;
-    for (int k = g.offset[static_cast<std::size_t>(v)]; k < g.offset[static_cast<std::size_t>(v) + 1];
-         ++k) {
-      const int u = g.neighbor[static_cast<std::size_t>(k)];
-      const double nd = d + g.length[static_cast<std::size_t>(k)];
-      if (nd < dist[static_cast<std::size_t>(u)]) {
-        dist[static_cast<std::size_t>(u)] = nd;
-        region(u) = region(v);
-        queue.emplace(nd, u);
-      }
-    }
-  }
+  for (std::size_t s = 0; s < seeds.size(); ++s) region(seeds[s]) = static_cast<int>(s);
+  relax_from(g, seeds, dist, std::numeric_limits<double>::infinity(), &region);
   return region;
 }
 
