@@ -19,6 +19,7 @@
 
 #include "firmware/core/error.hpp"
 #include "firmware/deform/cache.hpp"
+#include "firmware/deform/dense_product.hpp"
 #include "firmware/deform/solver_data.hpp"
 #include "firmware/deform/solver_rotation.hpp"
 
@@ -104,11 +105,11 @@ class ReducedSolver final : public Solver {
     }
     const MatrixX3f offset_S = (Q_ * targets + p0_).cast<float>();
     for (int it = 0; it < options_.iterations; ++it) {
-      S_.noalias() = P_.lazyProduct(r_);  // row-major P: one pass, dot products, no packing
+      multiply_three_columns(P_, r_, S_);
       S_ += offset_S;
       local_step();
     }
-    R_.noalias() = M1_.lazyProduct(r_);
+    multiply_three_columns(M1_, r_, R_);
     R_.noalias() += M2_ * targets.cast<float>();
     R_ += m0_;
     for (int t = 0; t < transforms_; ++t) {

@@ -32,9 +32,12 @@ inline void refine_rotation(const Eigen::Matrix3d& A, Eigen::Quaterniond& q, int
         std::abs(R.col(0).dot(A.col(0)) + R.col(1).dot(A.col(1)) + R.col(2).dot(A.col(2))) +
         1e-12;
     const Eigen::Vector3d step = omega / denom;
-    const double angle = step.norm();
-    if (angle < 1e-10) break;
-    q = Eigen::Quaterniond(Eigen::AngleAxisd(angle, step / angle)) * q;
+    if (step.squaredNorm() < 1e-20) break;
+    // The turn by `step` as the unnormalized quaternion (1, step / 2): the exact exp map's first
+    // order, without its sine and cosine. It has the same fixed point (omega = 0, the polar
+    // rotation); a large step turns by 2 atan(|step| / 2) instead of |step|.
+    const Eigen::Quaterniond turn(1.0, 0.5 * step.x(), 0.5 * step.y(), 0.5 * step.z());
+    q = turn * q;
     q.normalize();
   }
 }

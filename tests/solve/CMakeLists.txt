@@ -8,6 +8,7 @@ target_compile_definitions(mimic_solve_test_meshes PRIVATE MIMIC_SAMPLES_DIR="${
 
 mimic_add_test(test_solve
   SOURCES quality_test.cpp arap_reference_test.cpp solver_data_test.cpp solver_test.cpp
+          dense_product_test.cpp
   DEPS mimic_deform mimic_solve_test_meshes)
 
 mimic_add_test(test_solve_quality
