@@ -7,7 +7,6 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "firmware/core/error.hpp"
@@ -76,10 +75,17 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view text)
 std::string read_file(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw error_at(path.string(), "cannot open for reading");
-  std::ostringstream out;
-  out << in.rdbuf();
+  // One allocation of the size the file has now, then reads until the end (a file that grows
+  // meanwhile is read whole; one that shrinks ends early): no stream buffer grown by copies.
+  std::error_code ec;
+  const std::uintmax_t size = std::filesystem::file_size(path, ec);
+  std::string text;
+  if (!ec) text.reserve(static_cast<std::size_t>(size));
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw error_at(path.string(), "read failed");
-  return std::move(out).str();
+  return text;
 }
 
 }  // namespace mimic

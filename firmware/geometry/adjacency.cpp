@@ -42,29 +42,44 @@ VertexAdjacency vertex_adjacency(const TriMesh& mesh) {
 
 FaceAdjacency face_adjacency(const TriMesh& mesh) {
   const int nf = mesh.face_count();
-  // Sort the 3 #F half-edges by undirected key; equal keys are the faces of one edge.
-  std::vector<std::pair<std::uint64_t, int>> half(static_cast<std::size_t>(nf) * 3);
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k)
-      half[f * 3 + k] = {edge_key(mesh.F(f, (k + 1) % 3), mesh.F(f, (k + 2) % 3)), f * 3 + k};
-  std::sort(half.begin(), half.end());
+  const int nv = mesh.vertex_count();
+  // The 3 #F half-edges bucketed by their smaller vertex (a counting sort), each bucket (a
+  // handful of edges) sorted by the larger vertex and the half-edge index: equal larger vertices
+  // in a bucket are the faces of one edge, met in ascending edge order.
+  std::vector<int> offset(static_cast<std::size_t>(nv) + 1, 0);
+  auto ends = [&](int h) {
+    const int f = h / 3, k = h % 3;
+    const int a = mesh.F(f, (k + 1) % 3), b = mesh.F(f, (k + 2) % 3);
+    return std::pair<int, int>(std::min(a, b), std::max(a, b));
+  };
+  for (int h = 0; h < 3 * nf; ++h) ++offset[static_cast<std::size_t>(ends(h).first) + 1];
+  std::partial_sum(offset.begin(), offset.end(), offset.begin());
+  std::vector<std::pair<int, int>> bucket(static_cast<std::size_t>(nf) * 3);  // (larger, half)
+  std::vector<int> fill(offset.begin(), offset.end() - 1);
+  for (int h = 0; h < 3 * nf; ++h) {
+    const auto [lo, hi] = ends(h);
+    bucket[static_cast<std::size_t>(fill[static_cast<std::size_t>(lo)]++)] = {hi, h};
+  }
   FaceAdjacency FF = FaceAdjacency::Constant(nf, 3, -1);
-  for (std::size_t i = 0; i < half.size();) {
-    std::size_t j = i + 1;
-    while (j < half.size() && half[j].first == half[i].first) ++j;
-    if (j - i > 2) {
-      const int a = static_cast<int>(half[i].first >> 32);
-      const int b = static_cast<int>(half[i].first & 0xffffffffu);
-      throw Error("non-manifold edge (" + std::to_string(a) + ", " + std::to_string(b) +
-                  ") is shared by " + std::to_string(j - i) + " faces");
+  for (int v = 0; v < nv; ++v) {
+    const auto b = bucket.begin() + offset[static_cast<std::size_t>(v)];
+    const auto e = bucket.begin() + offset[static_cast<std::size_t>(v) + 1];
+    std::sort(b, e);
+    for (auto i = b; i != e;) {
+      auto j = i + 1;
+      while (j != e && j->first == i->first) ++j;
+      if (j - i > 2) {
+        throw Error("non-manifold edge (" + std::to_string(v) + ", " + std::to_string(i->first) +
+                    ") is shared by " + std::to_string(j - i) + " faces");
+      }
+      if (j - i == 2) {
+        const int h0 = i->second;
+        const int h1 = (i + 1)->second;
+        FF(h0 / 3, h0 % 3) = h1 / 3;
+        FF(h1 / 3, h1 % 3) = h0 / 3;
+      }
+      i = j;
     }
-    if (j - i == 2) {
-      const int h0 = half[i].second;
-      const int h1 = half[i + 1].second;
-      FF(h0 / 3, h0 % 3) = h1 / 3;
-      FF(h1 / 3, h1 % 3) = h0 / 3;
-    }
-    i = j;
   }
   return FF;
 }

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <array>
-#include <iterator>
+#include <cstdint>
 #include <cstring>
-#include <unordered_map>
+#include <iterator>
+#include <numeric>
 #include <vector>
 
 #include "firmware/geometry/adjacency.hpp"
@@ -12,34 +13,41 @@
 namespace mimic::geometry {
 namespace {
 
-struct PositionHash {
-  std::size_t operator()(const std::array<double, 3>& p) const {
-    std::uint64_t h = 1469598103934665603ull;
-    for (double x : p) {
-      if (x == 0.0) x = 0.0;  // -0 and +0 are one position
-      std::uint64_t bits;
-      std::memcpy(&bits, &x, sizeof bits);
-      h = (h ^ bits) * 1099511628211ull;
-    }
-    return static_cast<std::size_t>(h ^ (h >> 29));
+// The bits of v's position with -0 made +0 (one position): equal keys are bit-identical
+// positions, and the keys' lexicographic order is a total order even with NaNs (which check_mesh
+// refuses later).
+std::array<std::uint64_t, 3> position(const TriMesh& mesh, int v) {
+  std::array<std::uint64_t, 3> key{};
+  for (int c = 0; c < 3; ++c) {
+    double x = mesh.V(v, c);
+    if (x == 0.0) x = 0.0;
+    std::memcpy(&key[static_cast<std::size_t>(c)], &x, sizeof x);
   }
-};
+  return key;
+}
 
 }  // namespace
 
 CleanReport clean_mesh(TriMesh& mesh) {
   CleanReport report;
   const int n = mesh.vertex_count();
-  std::unordered_map<std::array<double, 3>, int, PositionHash> first;
-  first.reserve(static_cast<std::size_t>(n) * 2);
-  std::vector<int> remap(n);
-  for (int v = 0; v < n; ++v) {
-    std::array<double, 3> p{mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2)};
-    for (double& x : p)
-      if (x == 0.0) x = 0.0;
-    const auto [it, inserted] = first.emplace(p, v);
-    remap[v] = it->second;
-    if (!inserted) ++report.welded;
+  // Weld by sorting: vertices of one position are adjacent in (position, index) order, and each
+  // maps to the first (lowest index) of its run.
+  std::vector<int> order(static_cast<std::size_t>(n));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    const auto pa = position(mesh, a), pb = position(mesh, b);
+    return pa != pb ? pa < pb : a < b;
+  });
+  std::vector<int> remap(static_cast<std::size_t>(n));
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    const int v = order[k];
+    if (k > 0 && position(mesh, order[k - 1]) == position(mesh, v)) {
+      remap[static_cast<std::size_t>(v)] = remap[static_cast<std::size_t>(order[k - 1])];
+      ++report.welded;
+    } else {
+      remap[static_cast<std::size_t>(v)] = v;
+    }
   }
   // A weld that makes an edge of more than two faces between two vertices that already share a
   // neighbour is a surface touching itself (a pinch, as in the diplodocus sample), not a split
@@ -64,8 +72,8 @@ CleanReport clean_mesh(TriMesh& mesh) {
     std::set_intersection(ra.begin(), ra.end(), rb.begin(), rb.end(), std::back_inserter(common));
     return !common.empty();
   };
-  for (int round = 0; round < 8; ++round) {
-    std::unordered_map<std::uint64_t, int> faces_of_edge;
+  // Without a weld no edge changes, so there is nothing to undo.
+  for (int round = 0; round < 8 && report.welded > 0; ++round) {
     auto welded_edge = [&](int f, int k) {
       return edge_key(remap[mesh.F(f, k)], remap[mesh.F(f, (k + 1) % 3)]);
     };
@@ -73,12 +81,22 @@ CleanReport clean_mesh(TriMesh& mesh) {
       const int a = remap[mesh.F(f, 0)], b = remap[mesh.F(f, 1)], c = remap[mesh.F(f, 2)];
       return a == b || b == c || a == c;
     };
+    // Edges used by more than two faces, by sorting every face's edges.
+    std::vector<std::uint64_t> edges;
+    edges.reserve(static_cast<std::size_t>(mesh.face_count()) * 3);
     for (int f = 0; f < mesh.face_count(); ++f)
-      for (int k = 0; k < 3 && !collapses(f); ++k) ++faces_of_edge[welded_edge(f, k)];
+      for (int k = 0; k < 3 && !collapses(f); ++k) edges.push_back(welded_edge(f, k));
+    std::sort(edges.begin(), edges.end());
+    std::vector<std::uint64_t> crowded;
+    for (std::size_t a = 0, b = 0; a < edges.size(); a = b) {
+      while (b < edges.size() && edges[b] == edges[a]) ++b;
+      if (b - a > 2) crowded.push_back(edges[a]);
+    }
+    if (crowded.empty()) break;
     bool undone = false;
     for (int f = 0; f < mesh.face_count(); ++f)
       for (int k = 0; k < 3 && !collapses(f); ++k) {
-        if (faces_of_edge[welded_edge(f, k)] <= 2) continue;
+        if (!std::binary_search(crowded.begin(), crowded.end(), welded_edge(f, k))) continue;
         for (int v : {mesh.F(f, k), mesh.F(f, (k + 1) % 3)})
           if (remap[v] != v && share_a_neighbour(v, remap[v])) {
             remap[v] = v;

@@ -1,8 +1,6 @@
 #include "firmware/geometry/mesh_io.hpp"
 
-#include <cerrno>
 #include <charconv>
-#include <cstdlib>
 #include <string_view>
 #include <vector>
 
@@ -36,11 +34,14 @@ class Tokens {
     return v;
   }
   double real(const char* expected) {
-    const std::string token(next(expected));
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(token.c_str(), &end);
-    if (end != token.c_str() + token.size() || errno == ERANGE)
+    const std::string_view token = next(expected);
+    // from_chars: no locale, no copy; it takes no leading '+', which an OFF writer may print.
+    const char* begin = token.data();
+    const char* end = token.data() + token.size();
+    if (begin != end && *begin == '+') ++begin;
+    double v = 0.0;
+    const auto [p, ec] = std::from_chars(begin, end, v);
+    if (ec != std::errc() || p != end)
       throw error_at(at(), fmt::format("'{}' is not {} (a number)", token, expected));
     return v;
   }
@@ -100,9 +101,10 @@ TriMesh read_off(const std::filesystem::path& path) {
     for (int c = 0; c < 3; ++c) mesh.V(v, c) = in.real("a vertex coordinate");
   std::vector<int> faces;
   faces.reserve(static_cast<std::size_t>(nf) * 3);
+  std::vector<int> poly;
   for (long long f = 0; f < nf; ++f) {
     const long long n = in.integer("a polygon's vertex count", 3, 1 << 16);
-    std::vector<int> poly(static_cast<std::size_t>(n));
+    poly.resize(static_cast<std::size_t>(n));
     for (auto& i : poly) i = static_cast<int>(in.integer("a vertex index", 0, nv - 1));
     in.skip_line();  // optional colour values follow the indices on the polygon's line
     for (long long k = 1; k + 1 < n; ++k) faces.insert(faces.end(), {poly[0], poly[k], poly[k + 1]});

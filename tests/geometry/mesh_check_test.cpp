@@ -1,5 +1,7 @@
 #include "firmware/geometry/mesh_check.hpp"
 
+#include <limits>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -121,6 +123,19 @@ TEST(MeshClean, KeepsApartVerticesThatOnlyTouch) {
   EXPECT_EQ(m.F, before.F);
   EXPECT_EQ(m.V, before.V);
   EXPECT_NO_THROW(check_mesh(m, "touching"));
+}
+
+TEST(MeshClean, NonFinitePositionsAreNotWeldedAndCheckRefusesThem) {
+  // The weld sorts positions by their bits: NaNs keep that a total order (two bit-identical NaNs
+  // may weld), and check_mesh names the problem.
+  TriMesh m = mimic::test::icosphere(1);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  m.V.row(3) << nan, 0, 0;
+  m.V.row(7) << nan, 0, 0;
+  const int before = m.vertex_count();
+  const auto report = mimic::geometry::clean_mesh(m);
+  EXPECT_EQ(m.vertex_count(), before - report.welded);
+  EXPECT_THAT(message_of(m), HasSubstr("not finite"));
 }
 
 TEST(Adjacency, FaceNeighboursAreMutualAndComponentsCounted) {

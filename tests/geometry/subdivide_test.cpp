@@ -75,4 +75,20 @@ TEST(OffFile, RoundTripIsExactAndErrorsNameTheLine) {
   EXPECT_THROW(mimic::geometry::read_off(bad), mimic::Error);
   mimic::write_file_atomic(bad, std::string_view("OFF\n999999999 1 0\n"));
   EXPECT_THROW(mimic::geometry::read_off(bad), mimic::Error);
+  mimic::write_file_atomic(bad, std::string_view("OFF\n3 1 0\n0 0 0\n1 0 1e999\n0 1 0\n3 0 1 2\n"));
+  EXPECT_THROW(mimic::geometry::read_off(bad), mimic::Error) << "out of range";
+
+  // Writers that print a '+' sign or exponents are read; nothing else may follow a number.
+  const auto signs = dir / "signs.off";
+  mimic::write_file_atomic(signs,
+                           std::string_view("OFF\n3 1 0\n+0 -0.5 1e-3\n+1.5E+1 0 0\n0 1 0\n3 0 1 2\n"));
+  const TriMesh s = mimic::geometry::read_off(signs);
+  EXPECT_EQ(s.V(0, 0), 0.0);
+  EXPECT_EQ(s.V(0, 1), -0.5);
+  EXPECT_EQ(s.V(0, 2), 1e-3);
+  EXPECT_EQ(s.V(1, 0), 15.0);
+  mimic::write_file_atomic(bad, std::string_view("OFF\n3 1 0\n0 0 0\n1 0 1.0f\n0 1 0\n3 0 1 2\n"));
+  EXPECT_THROW(mimic::geometry::read_off(bad), mimic::Error);
+  mimic::write_file_atomic(bad, std::string_view("OFF\n3 1 0\n0 0 0\n1 0 ++1\n0 1 0\n3 0 1 2\n"));
+  EXPECT_THROW(mimic::geometry::read_off(bad), mimic::Error);
 }
