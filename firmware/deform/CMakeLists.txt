@@ -3,7 +3,7 @@
 #                      interpolation, the cache file, X = W R (what the board needs to load and blend)
 #   mimic_deform       the solvers and the bake (which calls the solvers' precomputation); globbed so
 #                      the bake and the solver work grow side by side.
-set(base_sources blend.cpp cache.cpp eigenfields.cpp isolines.cpp reduced_space.cpp)
+set(base_sources blend.cpp cache.cpp eigenfields.cpp isolines.cpp reduced_space.cpp split_ldlt.cpp)
 mimic_add_library(mimic_deform_base
   SOURCES ${base_sources}
   DEPS mimic_geometry mimic_core Eigen3::Eigen Spectra::Spectra PkgConfig::XXHASH fmt::fmt Threads::Threads)

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <exception>
+#include <memory>
 #include <thread>
 
 #include "firmware/core/atomic_file.hpp"
@@ -56,9 +57,9 @@ namespace {
 // The space from the Laplacian and mass the caller already has (the bake reuses L).
 ReducedSpace space_from(const geometry::TriMesh& mesh, const geometry::SparseMatrix& L,
                         const geometry::SparseMatrix& M, const ReducedSpaceOptions& options,
-                        PhaseClock& clock) {
+                        PhaseClock& clock, EigenfieldsSymbolic* symbolic = nullptr) {
   clock.start("eigenfields");
-  Eigenfields fields = eigenfields(L, M, options.fields);
+  Eigenfields fields = eigenfields(L, M, options.fields, symbolic);
   clock.start("isolines");
   return reduced_space_from_fields(mesh, M, std::move(fields), options);
 }
@@ -84,8 +85,27 @@ BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& option
   clock.start("check");
   geometry::check_mesh(mesh, "bake");
   clock.start("laplacian");
-  const geometry::SparseMatrix L = geometry::cotangent_matrix(mesh);
-  const geometry::SparseMatrix M = geometry::mass_matrix(mesh);
+  // The eigensolve's fill-reducing ordering needs only the connectivity: it runs beside the
+  // Laplacian's values.
+  std::unique_ptr<EigenfieldsSymbolic> symbolic;
+  std::exception_ptr symbolic_failure;
+  std::thread symbolic_worker([&] {
+    try {
+      symbolic = std::make_unique<EigenfieldsSymbolic>(geometry::laplacian_pattern(mesh));
+    } catch (...) {
+      symbolic_failure = std::current_exception();
+    }
+  });
+  geometry::SparseMatrix L, M;
+  try {
+    L = geometry::cotangent_matrix(mesh);
+    M = geometry::mass_matrix(mesh);
+  } catch (...) {
+    symbolic_worker.join();
+    throw;
+  }
+  symbolic_worker.join();
+  if (symbolic_failure) std::rethrow_exception(symbolic_failure);
 #ifdef MIMIC_HAVE_SOLVER_DATA
   // The arap solver's rotation clusters need only the mesh: they run beside the eigensolve.
   Eigen::VectorXi clusters;
@@ -99,7 +119,7 @@ BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& option
   });
   ReducedSpace space;
   try {
-    space = space_from(mesh, L, M, options, clock);
+    space = space_from(mesh, L, M, options, clock, symbolic.get());
   } catch (...) {
     cluster_worker.join();
     throw;
@@ -107,7 +127,7 @@ BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& option
   cluster_worker.join();
   if (cluster_failure) std::rethrow_exception(cluster_failure);
 #else
-  const ReducedSpace space = space_from(mesh, L, M, options, clock);
+  const ReducedSpace space = space_from(mesh, L, M, options, clock, symbolic.get());
 #endif
   clock.start("sections");
   CacheWriter writer = standard_sections(mesh, space);

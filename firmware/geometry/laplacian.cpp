@@ -39,11 +39,7 @@ Eigen::MatrixX3d cotangent_weights(const TriMesh& mesh) {
   return C;
 }
 
-// Assembled into its final compressed pattern (each column: the vertex's neighbours and itself,
-// sorted) found by counting, instead of setFromTriplets over 12 triplets a face: the bake builds
-// this matrix on every run and this is several times faster at 100k vertices.
-SparseMatrix cotangent_matrix(const TriMesh& mesh) {
-  const Eigen::MatrixX3d C = cotangent_weights(mesh);
+SparseMatrix laplacian_pattern(const TriMesh& mesh) {
   const auto nv = static_cast<std::size_t>(mesh.vertex_count());
   std::vector<int> start(nv + 1, 0);
   for (int f = 0; f < mesh.face_count(); ++f)
@@ -58,7 +54,7 @@ SparseMatrix cotangent_matrix(const TriMesh& mesh) {
         for (int e = 0; e < 3; ++e) raw[static_cast<std::size_t>(fill[v]++)] = mesh.F(f, e);
       }
   }
-  SparseMatrix L(mesh.vertex_count(), mesh.vertex_count());
+  SparseMatrix P(mesh.vertex_count(), mesh.vertex_count());
   std::vector<int> outer(nv + 1, 0), inner;
   inner.reserve(raw.size() / 2);
   for (std::size_t v = 0; v < nv; ++v) {
@@ -67,13 +63,23 @@ SparseMatrix cotangent_matrix(const TriMesh& mesh) {
     inner.insert(inner.end(), first, std::unique(first, last));
     outer[v + 1] = static_cast<int>(inner.size());
   }
-  L.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
-  std::copy(outer.begin(), outer.end(), L.outerIndexPtr());
-  std::copy(inner.begin(), inner.end(), L.innerIndexPtr());
-  std::fill(L.valuePtr(), L.valuePtr() + inner.size(), 0.0);
+  P.resizeNonZeros(static_cast<Eigen::Index>(inner.size()));
+  std::copy(outer.begin(), outer.end(), P.outerIndexPtr());
+  std::copy(inner.begin(), inner.end(), P.innerIndexPtr());
+  std::fill(P.valuePtr(), P.valuePtr() + inner.size(), 0.0);
+  return P;
+}
+
+// Assembled into its final compressed pattern (laplacian_pattern) instead of through
+// setFromTriplets over 12 triplets a face: the bake builds this matrix on every run and this is
+// several times faster at 100k vertices.
+SparseMatrix cotangent_matrix(const TriMesh& mesh) {
+  const Eigen::MatrixX3d C = cotangent_weights(mesh);
+  SparseMatrix L = laplacian_pattern(mesh);
+  const int* outer = L.outerIndexPtr();
   auto at = [&](int row, int col) -> double& {
-    const int* b = L.innerIndexPtr() + outer[static_cast<std::size_t>(col)];
-    const int* e = L.innerIndexPtr() + outer[static_cast<std::size_t>(col) + 1];
+    const int* b = L.innerIndexPtr() + outer[col];
+    const int* e = L.innerIndexPtr() + outer[col + 1];
     return L.valuePtr()[std::lower_bound(b, e, row) - L.innerIndexPtr()];
   };
   for (int f = 0; f < mesh.face_count(); ++f) {

@@ -15,6 +15,10 @@ using SparseMatrix = Eigen::SparseMatrix<double>;
 //      L(i,i) = -sum_j L(i,j): negative semi-definite, rows sum to zero (libigl's convention).
 SparseMatrix cotangent_matrix(const TriMesh& mesh);
 
+// The sparsity pattern of cotangent_matrix (each vertex's neighbours and itself, sorted, values
+// zero) from the connectivity alone: what a fill-reducing ordering of L needs.
+SparseMatrix laplacian_pattern(const TriMesh& mesh);
+
 // Per half-edge cotangent weights: C #F by 3, C(f,k) = cot(angle at corner k of face f) / 2,
 // the weight of the edge opposite corner k (edge (F(f,(k+1)%3), F(f,(k+2)%3))).
 Eigen::MatrixX3d cotangent_weights(const TriMesh& mesh);

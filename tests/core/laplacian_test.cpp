@@ -51,3 +51,19 @@ TEST(Laplacian, LinearFunctionsAreHarmonicInsideAFlatPatch) {
   const auto M = mimic::geometry::mass_matrix(m);
   EXPECT_NEAR(Eigen::VectorXd(M.diagonal()).sum(), 2.0 * 2.6, 1e-12);
 }
+
+TEST(Laplacian, PatternIsTheCotangentMatrixStructure) {
+  // laplacian_pattern gives the fill-reducing ordering its structure before any weight exists:
+  // the very index arrays of cotangent_matrix, values zero.
+  TriMesh m = tetrahedron();
+  const auto L = mimic::geometry::cotangent_matrix(m);
+  const auto P = mimic::geometry::laplacian_pattern(m);
+  ASSERT_EQ(P.nonZeros(), L.nonZeros());
+  ASSERT_TRUE(P.isCompressed());
+  for (Eigen::Index j = 0; j <= L.outerSize(); ++j)
+    EXPECT_EQ(P.outerIndexPtr()[j], L.outerIndexPtr()[j]);
+  for (Eigen::Index k = 0; k < L.nonZeros(); ++k) {
+    EXPECT_EQ(P.innerIndexPtr()[k], L.innerIndexPtr()[k]);
+    EXPECT_EQ(P.valuePtr()[k], 0.0);
+  }
+}

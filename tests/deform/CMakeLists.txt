@@ -1,4 +1,5 @@
 # The reduced space and its cache (mimic_deform_base); the solvers' tests live beside these.
 mimic_add_test(test_deform_space
   SOURCES blend_test.cpp eigenfields_test.cpp isolines_test.cpp reduced_space_test.cpp cache_test.cpp
+          split_ldlt_test.cpp
   DEPS mimic_deform_base)

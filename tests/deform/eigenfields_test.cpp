@@ -67,3 +67,22 @@ TEST(Eigenfields, RefusesMoreFieldsThanTheMeshCanHold) {
   EXPECT_THROW(solve(m, 8), mimic::Error);
   EXPECT_THROW(solve(m, 0), mimic::Error);
 }
+
+TEST(Eigenfields, ASymbolicAnalysisMadeBeforehandGivesTheSameBits) {
+  // The bake analyses L's pattern beside the Laplacian's values (EigenfieldsSymbolic): the fields
+  // must not depend on whether it did.
+  const mimic::geometry::TriMesh m = mimic::test::standing_torus(40, 14);
+  const Problem p = solve(m, 8);
+  mimic::deform::EigenfieldsSymbolic symbolic(mimic::geometry::laplacian_pattern(m));
+  const mimic::deform::Eigenfields again = mimic::deform::eigenfields(p.L, p.M, 8, &symbolic);
+  EXPECT_EQ(again.E, p.fields.E);
+  EXPECT_EQ(again.eigenvalues, p.fields.eigenvalues);
+
+  // An analysis of another size, or a mass matrix that is not diagonal, is refused.
+  mimic::deform::EigenfieldsSymbolic other(
+      mimic::geometry::laplacian_pattern(mimic::test::icosphere(1)));
+  EXPECT_THROW(mimic::deform::eigenfields(p.L, p.M, 8, &other), mimic::Error);
+  mimic::geometry::SparseMatrix M = p.M;
+  M.coeffRef(0, 1) = 0.5;
+  EXPECT_THROW(mimic::deform::eigenfields(p.L, M, 8), mimic::Error);
+}
