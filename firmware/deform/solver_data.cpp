@@ -8,7 +8,9 @@
 #include "firmware/deform/solver_data.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <exception>
+#include <numeric>
 #include <span>
 #include <string>
 #include <thread>
@@ -63,6 +65,25 @@ BlendRows blend_rows(const TriMesh& mesh, const ReducedSpace& space) {
     b.offset.push_back(static_cast<int>(b.ctrl.size()));
   }
   return b;
+}
+
+// The vertices in the order of their skin rows (lexicographic on the control indices): vertices
+// that blend the same controls come together, so the dense 4T-sized accumulators are touched in
+// the same few blocks for a run of vertices instead of all over (mesh order, e.g. after a Loop
+// subdivision, jumps across the surface). The sums are the same up to round-off; the order is
+// fixed, so bakes stay reproducible.
+std::vector<int> locality_order(const ReducedSpace& space) {
+  const int nv = static_cast<int>(space.skin_index.rows());
+  std::vector<int> order(static_cast<std::size_t>(nv));
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](int a, int b) {
+    for (int k = 0; k < space.slots(); ++k) {
+      const int ia = space.skin_index(a, k), ib = space.skin_index(b, k);
+      if (ia != ib) return ia < ib;
+    }
+    return a < b;
+  });
+  return order;
 }
 
 // A symmetric stencil by rows (self included): row v is sum over q of weight[q] * x_{nb[q]}.
@@ -176,16 +197,32 @@ struct Accumulators {
   }
 };
 
+// Four doubles as one GCC/Clang vector (two SSE2 or NEON registers, one AVX register): the 4x4
+// and 4x3 block updates below are written with it because the compiler leaves Eigen's fixed-size
+// blocks of a dynamic row-major matrix scalar here.
+typedef double Lanes4d __attribute__((vector_size(32)));
+
+inline Lanes4d load4(const double* p) {
+  Lanes4d v;
+  std::memcpy(&v, p, sizeof v);
+  return v;
+}
+inline void store4(double* p, Lanes4d v) { std::memcpy(p, &v, sizeof v); }
+
 // A += u y^T on the blocks (t, s) of two control rows with t <= s: the upper block triangle of a
 // sum known to be symmetric (mirror_upper completes it), half the work of the full product.
 void add_outer_upper(RowMatrixXd& A, const ControlRow& u, const ControlRow& y) {
+  const Eigen::Index stride = A.cols();
   for (std::size_t i = 0; i < u.size(); ++i) {
     const Eigen::Vector4d& ui = u.val(i);
     const int t = u.ctrl(i);
+    double* rows = A.data() + 4 * t * stride;
     for (std::size_t j = 0; j < y.size(); ++j) {
       const int s = y.ctrl(j);
       if (s < t) continue;
-      A.block<4, 4>(4 * t, 4 * s).noalias() += ui * y.val(j).transpose();
+      const Lanes4d yj = load4(y.val(j).data());
+      double* b = rows + 4 * s;
+      for (int r = 0; r < 4; ++r) store4(b + r * stride, load4(b + r * stride) + ui[r] * yj);
     }
   }
 }
@@ -202,8 +239,13 @@ void mirror_upper(RowMatrixXd& A) {
 void add_rotation_outer(RowMatrixXd& K, const ControlRow& u,
                         std::span<const std::pair<int, Eigen::Vector3d>> blocks) {
   for (std::size_t i = 0; i < u.size(); ++i) {
-    const Eigen::Index r = 4 * u.ctrl(i);
-    for (const auto& [g, d] : blocks) K.block<4, 3>(r, 3 * g).noalias() += u.val(i) * d.transpose();
+    const Eigen::Vector4d& ui = u.val(i);
+    double* rows = K.data() + 4 * u.ctrl(i) * K.cols();
+    for (const auto& [g, d] : blocks) {
+      double* b = rows + 3 * g;
+      for (int r = 0; r < 4; ++r, b += K.cols())
+        for (int c = 0; c < 3; ++c) b[c] += ui[r] * d[c];
+    }
   }
 }
 
@@ -223,6 +265,7 @@ SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space,
     return c.field * n_iso + c.isovalue;
   };
   const BlendRows W = blend_rows(mesh, space);
+  const std::vector<int> order = locality_order(space);
   const Stencil S = stencil_from(L);
   const Eigen::MatrixX3d delta = L * mesh.V;  // rest Laplacian coordinates
   const double scale = 1.0 / std::max(delta.squaredNorm(), 1e-300);
@@ -236,7 +279,8 @@ SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space,
     std::vector<std::pair<int, Eigen::Vector3d>> d;
     RowMatrixXd& A = acc.A[static_cast<std::size_t>(t)];
     RowMatrixXd& K = acc.K[static_cast<std::size_t>(t)];
-    for (int v = begin; v < end; ++v) {
+    for (int o = begin; o < end; ++o) {
+      const int v = order[static_cast<std::size_t>(o)];
       lw.clear();
       for (int q = S.offset[static_cast<std::size_t>(v)]; q < S.offset[static_cast<std::size_t>(v) + 1];
            ++q) {
@@ -322,6 +366,7 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
   const ArapSpokes spokes = arap_spokes(L);
   const Stencil S = stencil_from(spokes, nv);
   const BlendRows W = blend_rows(mesh, space);
+  const std::vector<int> order = locality_order(space);
   const Eigen::Index n4 = 4 * space.transform_count();
 
   // A0 = W^T Lpos W = sum_i W_i^T (Lpos W)_i; G = W^T B with B the covariance map: the spoke
@@ -335,7 +380,8 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
     std::vector<std::pair<int, Eigen::Vector3d>> b;
     RowMatrixXd& A = acc.A[static_cast<std::size_t>(t)];
     RowMatrixXd& G = acc.K[static_cast<std::size_t>(t)];
-    for (int i = begin; i < end; ++i) {
+    for (int o = begin; o < end; ++o) {
+      const int i = order[static_cast<std::size_t>(o)];
       wi.clear();
       wi.add_blend_row(W, i, 1.0);
       lw.clear();
