@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/huge_pages.hpp"
 #include "firmware/core/log.hpp"
 
 namespace mimic::tools {
@@ -14,6 +15,7 @@ namespace mimic::tools {
 }  // namespace mimic::tools
 
 int main(int argc, char** argv) {
+  mimic::restart_with_huge_page_heap(argv);  // returns only when no restart was needed
   CLI::App app{"mimic: bake characters, simulate and replay Kinect recordings, render, bench"};
   app.require_subcommand(1);
   bool verbose = false;

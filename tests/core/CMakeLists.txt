@@ -1,1 +1,8 @@
-mimic_add_test(test_core SOURCES atomic_file_test.cpp laplacian_test.cpp DEPS mimic_core mimic_geometry)
+mimic_add_test(test_core SOURCES atomic_file_test.cpp laplacian_test.cpp huge_pages_test.cpp
+  DEPS mimic_core mimic_geometry)
+# The program huge_pages_test runs (it must restart itself, so it is a program of its own).
+add_executable(huge_pages_child huge_pages_child.cpp)
+target_link_libraries(huge_pages_child PRIVATE mimic_core mimic_warnings)
+target_include_directories(huge_pages_child PRIVATE ${PROJECT_SOURCE_DIR})
+add_dependencies(test_core huge_pages_child)
+target_compile_definitions(test_core PRIVATE HUGE_PAGES_CHILD="$<TARGET_FILE:huge_pages_child>")
