@@ -207,7 +207,7 @@ struct Appliance {
   Buttons buttons;
   std::vector<ApplianceCharacter> characters;  // in button order
   std::string solver = "arap";                 // deform::make_solver's name
-  int solver_iterations = 8;
+  int solver_iterations = 0;  // 0: the solver's default (deform::default_iterations)
 };
 
 // ---- reading --------------------------------------------------------------------------------

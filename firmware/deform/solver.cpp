@@ -44,6 +44,7 @@ class ReducedSolver final : public Solver {
                                                 std::to_string(K_.cols()) +
                                                 " columns, expected a positive multiple of 3");
     }
+    if (options_.iterations == 0) options_.iterations = default_iterations(name_);
     if (options_.iterations < 1) {
       throw error_at("solver iterations", "expected >= 1, got " +
                                               std::to_string(options_.iterations));
@@ -193,6 +194,8 @@ class ReducedSolver final : public Solver {
 };
 
 }  // namespace
+
+int default_iterations(std::string_view solver) { return solver == "arap" ? 16 : 8; }
 
 std::unique_ptr<Solver> make_solver(std::string_view name, const CharacterCache& cache,
                                     const SolverOptions& options) {

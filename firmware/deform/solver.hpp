@@ -18,8 +18,13 @@ struct Handle {
   std::vector<int> vertices;
 };
 
+// A frame's local/global iterations when SolverOptions leaves them at 0: paper 8 (the paper's "a
+// few"), arap 16 (it converges further along a motion with more; both stay under 0.3 ms a frame on
+// the bench machine, bench_solver).
+int default_iterations(std::string_view solver);
+
 struct SolverOptions {
-  int iterations = 8;          // local/global iterations a frame (Eq. 9)
+  int iterations = 0;          // local/global iterations a frame (Eq. 9); 0: default_iterations
   // w in E(R)/E0 + w^2 |Phi W R - C|^2 / d^2 (E0 the rest-normalized energy, d the bbox
   // diagonal): large, so the handles are nearly hard constraints (residual well under 0.5 % of d).
   double handle_weight = 30.0;

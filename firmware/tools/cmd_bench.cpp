@@ -47,7 +47,7 @@ void run_deform_bench(const DeformBenchArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const deform::CharacterCache cache = deform::CharacterCache::open(a.cache);
   deform::SolverOptions solver_options;
-  solver_options.iterations = a.iterations;
+  solver_options.iterations = a.iterations > 0 ? a.iterations : deform::default_iterations(a.solver);
   solver_options.handle_weight = a.handle_weight;
   (void)deform::make_solver(a.solver, cache, solver_options);  // what a kiosk does at load
   const double load_ms =
@@ -85,7 +85,8 @@ void run_deform_bench(const DeformBenchArgs& a) {
         "\"handle_residual\": %s, \"rms_to_arap\": %s, \"folded_fraction\": %s, "
         "\"poses\": [%s]}\n",
         a.solver.c_str(), cache.vertex_count(), cache.face_count(), cache.transform_count(),
-        cache.crossed_count(), a.handles, a.frames, a.iterations, load_ms, run.set_handles_ms,
+        cache.crossed_count(), a.handles, a.frames, solver_options.iterations, load_ms,
+        run.set_handles_ms,
         percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
         percentile(run.reconstruct_ms, 0.5), figure(worst.arap_energy_ratio, 4).c_str(),
         figure(worst.handle_residual, 6).c_str(), figure(worst.rms_to_arap, 6).c_str(),
@@ -98,7 +99,8 @@ void run_deform_bench(const DeformBenchArgs& a) {
   std::printf("load %.2f ms, set_handles (%d handles) %.2f ms\n", load_ms, a.handles,
               run.set_handles_ms);
   std::printf("solve (%d iterations) median %.4f ms, p99 %.4f ms; X = W R median %.4f ms\n",
-              a.iterations, percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
+              solver_options.iterations, percentile(run.solve_ms, 0.5),
+              percentile(run.solve_ms, 0.99),
               percentile(run.reconstruct_ms, 0.5));
   if (a.skip_quality) return;
   std::printf("%-10s %12s %12s %12s %12s\n", "pose", "E/E_arap", "residual", "rms_to_arap",
@@ -120,7 +122,8 @@ void register_bench_deform(CLI::App& bench) {
   cmd->add_option("--handles", args->handles, "Number of automatic handles")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--frames", args->frames, "Frames along the scripted path");
-  cmd->add_option("--iterations", args->iterations, "Solver iterations a frame")
+  cmd->add_option("--iterations", args->iterations,
+                  "Solver iterations a frame (default: the solver's, paper 8, arap 16)")
       ->check(CLI::Range(1, 1000));
   cmd->add_option("--handle-weight", args->handle_weight, "Handle weight w (bbox-relative)")
       ->check(CLI::PositiveNumber);

@@ -318,7 +318,8 @@ void register_render(CLI::App& app) {
   cmd->add_option("--solver", args->solver,
                   "Reduced solver: arap (default; beats paper on every measured pose) or paper")
       ->check(CLI::IsMember({"paper", "arap"}));
-  cmd->add_option("--iterations", args->iterations, "Solver iterations a frame")
+  cmd->add_option("--iterations", args->iterations,
+                  "Solver iterations a frame (default: the solver's, paper 8, arap 16)")
       ->check(CLI::Range(1, 100));
   cmd->add_flag("--cpu", args->cpu, "Blend on the CPU (the fallback path) instead of the GPU");
   cmd->add_option("--samples", args->samples, "Multisampling (0: none; default 4)")

@@ -1,5 +1,5 @@
 // Quality of the reduced solvers against the converged full ARAP solve on the sample characters
-// (issue 2 targets, `arap` solver: arap_energy_ratio <= 2.5 (not met yet, see the bounds below),
+// (issue 2 targets, `arap` solver: arap_energy_ratio <= 2.5 (met on man and diplodocus, not on armadillo: see the bounds below),
 // handle_residual <= 0.005, folded_fraction <= 0.0005 over the scripted poses; `paper`: figures
 // recorded, and the arap solver must beat it).
 // Label "slow": each mesh is baked and its references converge once (then they are cached in
@@ -22,10 +22,11 @@ namespace mimic::deform {
 namespace {
 
 // The measured worst-pose energy ratio of the arap solver must not get worse than this bound.
-// The issue's target is 2.5 on every mesh; measured (Release, 6 handles, 60 frames, 8 iterations,
-// 48 clusters): armadillo 6.62 (head_down: the topmost handle bends a thin part the 8 x 10
-// isoline space resolves poorly), man 2.62, diplodocus 2.63. The bounds keep the gap visible and
-// catch regressions; lower them as the reduced space improves.
+// The issue's target is 2.5 on every mesh. Measured (Release, the bench's defaults: 6 handles, 120
+// frames, 16 iterations, 48 clusters): man 2.44 and diplodocus 2.47, bound at the target;
+// armadillo 6.43 (head_down: the topmost handle drags a raised limb the 8 x 10 isoline space
+// cannot bend where full ARAP does; the converged optimum of that space with per-vertex rotations
+// is 3.98 there), bound just above it to catch regressions; lower it as the reduced space improves.
 struct Sample {
   const char* name;
   double arap_ratio_bound;
@@ -40,7 +41,7 @@ ScriptedRun run_on(const std::filesystem::path& cache_path, const char* solver, 
   const CharacterCache cache = CharacterCache::open(cache_path);
   const geometry::TriMesh mesh = cache_mesh(cache);
   ScriptedRunOptions options;
-  options.frames = 60;
+  options.frames = 120;  // as `mimic bench deform`
   options.reference_dir = std::filesystem::path(MIMIC_BINARY_DIR) / "tests" / "solve" / "reference";
   return run_scripted(cache, mesh, solver, extremity_handles(mesh, handles), options);
 }
@@ -90,8 +91,8 @@ TEST_P(SampleQuality, ArapSolverMeetsTheTargetsAndPaperIsReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Characters, SampleQuality,
-                         ::testing::Values(Sample{"armadillo", 7.0}, Sample{"man", 2.8},
-                                           Sample{"diplodocus", 2.8}),
+                         ::testing::Values(Sample{"armadillo", 6.6}, Sample{"man", 2.5},
+                                           Sample{"diplodocus", 2.5}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 }  // namespace

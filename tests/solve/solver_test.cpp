@@ -127,9 +127,13 @@ TEST_P(Solvers, RejectsBadInput) {
   EXPECT_THROW(s->solve(Targets::Zero(3, 3), T), Error);
   std::vector<float> short_T(5);
   EXPECT_THROW(s->solve(Targets::Zero(2, 3), short_T), Error);
-  SolverOptions zero;
-  zero.iterations = 0;
-  EXPECT_THROW(make_solver(GetParam(), *cache_, zero), Error);
+  SolverOptions negative;
+  negative.iterations = -1;
+  EXPECT_THROW(make_solver(GetParam(), *cache_, negative), Error);
+  // 0 is the solver's own default.
+  EXPECT_EQ(default_iterations("paper"), 8);
+  EXPECT_EQ(default_iterations("arap"), 16);
+  EXPECT_NO_THROW(make_solver(GetParam(), *cache_, SolverOptions{}));
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, Solvers, ::testing::Values("paper", "arap"));
