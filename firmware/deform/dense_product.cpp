@@ -27,16 +27,17 @@ inline float sum8(Lanes8 v) {
   return ((v[0] + v[4]) + (v[1] + v[5])) + ((v[2] + v[6]) + (v[3] + v[7]));
 }
 
-// Two rows at a time: each 8-lane chunk of b's three columns is loaded once for both rows.
+// Two rows at a time: each 8-lane chunk of b's three columns is loaded once for both. An odd last
+// row is paired with itself (its second result is dropped).
 MIMIC_PRODUCT_CLONES
 void kernel(int rows, int n, const float* __restrict A, const float* __restrict b0,
             const float* __restrict b1, const float* __restrict b2, float* __restrict o0,
             float* __restrict o1, float* __restrict o2) {
   const int n8 = n - n % 8;
-  int i = 0;
-  for (; i + 1 < rows; i += 2) {
+  for (int i = 0; i < rows; i += 2) {
+    const bool pair = i + 1 < rows;
     const float* a = A + static_cast<std::ptrdiff_t>(i) * n;
-    const float* c = a + n;
+    const float* c = pair ? a + n : a;
     Lanes8 s0 = {}, s1 = {}, s2 = {}, t0 = {}, t1 = {}, t2 = {};
     for (int j = 0; j < n8; j += 8) {
       const Lanes8 x0 = load8(b0 + j), x1 = load8(b1 + j), x2 = load8(b2 + j);
@@ -61,21 +62,11 @@ void kernel(int rows, int n, const float* __restrict A, const float* __restrict 
     o0[i] = r0;
     o1[i] = r1;
     o2[i] = r2;
-    o0[i + 1] = u0;
-    o1[i + 1] = u1;
-    o2[i + 1] = u2;
-  }
-  for (; i < rows; ++i) {
-    const float* a = A + static_cast<std::ptrdiff_t>(i) * n;
-    float r0 = 0.0f, r1 = 0.0f, r2 = 0.0f;
-    for (int j = 0; j < n; ++j) {
-      r0 += a[j] * b0[j];
-      r1 += a[j] * b1[j];
-      r2 += a[j] * b2[j];
+    if (pair) {
+      o0[i + 1] = u0;
+      o1[i + 1] = u1;
+      o2[i + 1] = u2;
     }
-    o0[i] = r0;
-    o1[i] = r1;
-    o2[i] = r2;
   }
 }
 

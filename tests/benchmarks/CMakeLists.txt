@@ -1,5 +1,6 @@
 # Google Benchmark suites: each <name>_benchmark.cpp becomes bench_<name>, linked with every
-# module library that exists. Run them from a Release build (figures state machine and build).
+# module library that exists, with one main() (bench_main.cpp). Run them from a Release build
+# (figures state machine and build).
 if(NOT MIMIC_BUILD_BENCHMARKS)
   return()
 endif()
@@ -7,7 +8,7 @@ file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benc
 foreach(src IN LISTS benchmark_sources)
   get_filename_component(stem ${src} NAME_WE)
   string(REGEX REPLACE "_benchmark$" "" name ${stem})
-  add_executable(bench_${name} ${src})
+  add_executable(bench_${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/bench_main.cpp)
   target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR})
   target_link_libraries(bench_${name} PRIVATE benchmark::benchmark mimic_warnings)
   foreach(lib mimic_core mimic_geometry mimic_import mimic_deform_base mimic_deform mimic_render mimic_display)

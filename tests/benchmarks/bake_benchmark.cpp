@@ -6,7 +6,6 @@
 #include <filesystem>
 #include <map>
 
-#include "firmware/core/huge_pages.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/cache.hpp"
 #include "tests/benchmarks/bench_samples.hpp"
@@ -51,13 +50,3 @@ void BM_CacheLoad(benchmark::State& state) {
 BENCHMARK(BM_CacheLoad)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
-
-// As the mimic tool does (huge_pages.hpp): the bake's figures are those an installer sees.
-int main(int argc, char** argv) {
-  mimic::restart_with_huge_page_heap(argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}

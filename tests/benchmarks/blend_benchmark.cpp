@@ -35,5 +35,3 @@ void BM_BlendVertices(benchmark::State& state) {
 BENCHMARK(BM_BlendVertices)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -73,5 +73,3 @@ void BM_MotionStep(benchmark::State& state) {
 BENCHMARK(BM_MotionStep)->Arg(6)->Arg(16)->Unit(benchmark::kMicrosecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

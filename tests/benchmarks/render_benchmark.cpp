@@ -100,5 +100,3 @@ void BM_RendererCpuTime(benchmark::State& state) {
 BENCHMARK(BM_RendererCpuTime)->Arg(0)->Arg(1)->ArgName("fine")->Unit(benchmark::kMicrosecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

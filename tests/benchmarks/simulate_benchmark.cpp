@@ -48,5 +48,3 @@ void BM_SimulateAndWriteDump(benchmark::State& state) {
 BENCHMARK(BM_SimulateAndWriteDump)->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-BENCHMARK_MAIN();

@@ -9,7 +9,6 @@
 #include <memory>
 #include <string>
 
-#include "firmware/core/huge_pages.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/cache.hpp"
 #include "firmware/deform/handles.hpp"
@@ -122,13 +121,3 @@ void BM_SetHandles(benchmark::State& state) {
 BENCHMARK(BM_SetHandles)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 
 }  // namespace
-
-// As the mimic tool does (huge_pages.hpp): the bake's figures are those an installer sees.
-int main(int argc, char** argv) {
-  mimic::restart_with_huge_page_heap(argv);
-  benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
-}
