@@ -22,7 +22,7 @@ class ShiftInvertLdlt {
   using Scalar = double;
   ShiftInvertLdlt(const Eigen::SparseMatrix<double>& A, const Eigen::SparseMatrix<double>& B,
                   EigenfieldsSymbolic::Ldlt* analyzed)
-      : A_(A), B_(B), ldlt_(analyzed ? analyzed : &own_) , analyzed_(analyzed != nullptr) {}
+      : A_(A), B_(B), ldlt_(analyzed ? analyzed : &own_), analyzed_(analyzed != nullptr) {}
   Eigen::Index rows() const { return A_.rows(); }
   Eigen::Index cols() const { return A_.cols(); }
   void set_shift(double sigma) {

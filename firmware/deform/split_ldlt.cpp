@@ -51,18 +51,16 @@ SplitLdltSolve::SplitLdltSolve(const Ldlt& ldlt) : ldlt_(ldlt) {
   // Cut the largest open subtree at its root (the root becomes serial, its children open) until
   // the open subtrees split into two bins of nearly equal work (largest first into the lighter
   // bin), keeping the cut that gives the least serial + larger-bin work.
-  std::vector<char> is_serial(n, 0);
-  std::vector<int> serial_nodes;
   double serial_work = 0.0;
   double best_span = total + 1.0;
   std::vector<int> best_open;
-  std::size_t best_serial_count = 0;
-  std::vector<int> bin_of_open;
   auto by_work = [&](int a, int b) {
     const double wa = subtree[static_cast<std::size_t>(a)], wb = subtree[static_cast<std::size_t>(b)];
     return wa != wb ? wa > wb : a < b;
   };
-  for (int step = 0; step < 20000 && !open.empty(); ++step) {
+  // Bounded planning: a chain at the top of the tree (a separator) takes a step per column, and a
+  // bushy tree opens many subtrees at once (then the bins balance anyway).
+  for (int step = 0;; ++step) {
     std::sort(open.begin(), open.end(), by_work);
     double bins[2] = {0.0, 0.0};
     for (const int r : open) bins[bins[1] < bins[0] ? 1 : 0] += subtree[static_cast<std::size_t>(r)];
@@ -70,20 +68,15 @@ SplitLdltSolve::SplitLdltSolve(const Ldlt& ldlt) : ldlt_(ldlt) {
     if (span < best_span) {
       best_span = span;
       best_open = open;
-      best_serial_count = serial_nodes.size();
     }
-    if (serial_work > 0.25 * total) break;  // deeper cuts cannot pay any more
+    // Deeper cuts cannot pay once the serial part is a quarter of the work.
+    if (open.empty() || step >= 8000 || open.size() > 512 || serial_work > 0.25 * total) break;
     const int r = open.front();
     open.erase(open.begin());
-    is_serial[static_cast<std::size_t>(r)] = 1;
-    serial_nodes.push_back(r);
     serial_work += work[static_cast<std::size_t>(r)];
     for (const int c : children[static_cast<std::size_t>(r)]) open.push_back(c);
   }
-  // Undo the cuts past the best one.
-  for (std::size_t k = best_serial_count; k < serial_nodes.size(); ++k)
-    is_serial[static_cast<std::size_t>(serial_nodes[k])] = 0;
-  serial_nodes.resize(best_serial_count);
+  // The columns outside best_open's subtrees are the serial ones (marked below by group -1).
   std::sort(best_open.begin(), best_open.end(), by_work);
   // Each open subtree goes whole to the lighter bin; mark its nodes by walking down from its root.
   std::vector<signed char> group(n, -1);

@@ -65,6 +65,23 @@ TEST(SplitLdlt, MatchesEigenOnTreesThatDoNotSplit) {
   SparseMatrix diagonal(n, n);
   for (int i = 0; i < n; ++i) diagonal.insert(i, i) = 1.0 + i;
   expect_same_solve(diagonal, "diagonal");
+  // A star (every unknown coupled to the last): the elimination tree is one root with n - 1
+  // leaves, cut at once into two balanced bins.
+  std::vector<Eigen::Triplet<double>> star_entries;
+  const int m = 3000;
+  for (int i = 0; i < m; ++i) {
+    star_entries.emplace_back(i, i, i + 1 < m ? 2.0 : 2.0 * m);
+    if (i + 1 < m) {
+      star_entries.emplace_back(i, m - 1, -1.0);
+      star_entries.emplace_back(m - 1, i, -1.0);
+    }
+  }
+  SparseMatrix star(m, m);
+  star.setFromTriplets(star_entries.begin(), star_entries.end());
+  expect_same_solve(star, "star");
+  const SplitLdltSolve::Ldlt star_ldlt(star);
+  const SplitLdltSolve star_split(star_ldlt);
+  EXPECT_LT(star_split.larger_group_share(), 0.55);  // the 2999 leaves share the two threads
   // One unknown.
   SparseMatrix one(1, 1);
   one.insert(0, 0) = 4.0;
