@@ -17,6 +17,7 @@
 #include "firmware/deform/solver_quality.hpp"
 #include "firmware/motion/motion.hpp"
 #include "tests/geometry/test_meshes.hpp"
+#include "tests/motion/shipped_scene.hpp"
 
 namespace mimic::motion {
 namespace {
@@ -183,34 +184,11 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
 // The shipped cow with the paper's Pegasus preset (configs/): head <- left hand, tail <- right
 // hand (masked to x and y), feet <- feet, on a cache baked here from the build tree's samples.
 TEST(EndToEndShipped, CowPegasusFollowsTheHands) {
-  const fs::path samples(MIMIC_SAMPLES_DIR);
-  if (!fs::exists(samples / "meshes" / "cow.off"))
-    GTEST_SKIP() << "no sample meshes in " << samples << " (build the `samples` target)";
-  const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion" / "cow-e2e";
-  fs::create_directories(dir);
-  config::LoadOptions options;
-  options.variables["MIMIC_SAMPLES"] = samples.string();
-  options.variables["MIMIC_CACHE"] = dir.string();
-  const config::Character character =
-      config::load_character(fs::path(MIMIC_SOURCE_DIR) / "configs" / "characters" / "cow.toml", options);
-  const config::Preset preset = config::load_preset_named(character, "pegasus", options);
-  {
-    const geometry::TriMesh raw = config::read_rest_mesh(character.mesh);
-    deform::bake(raw, {}, deform::source_hash(character.mesh, deform::bake_params({})), character.cache);
-  }
-  deform::CacheOpenOptions open;
-  open.source_mesh = character.mesh;
-  const auto cache = deform::CharacterCache::open(character.cache, open);
-  const geometry::TriMesh mesh = deform::cache_mesh(cache);
-  const auto regions = config::resolve_handle_regions(character, mesh);
-  const auto rest = config::region_centroids(mesh, regions);
-  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-  Motion motion = make_motion(character, preset, rest, lo, hi);
+  if (const std::string missing = e2e::shipped_samples_missing("cow"); !missing.empty())
+    GTEST_SKIP() << missing;
+  const auto shipped = e2e::load_shipped_scene("cow", "pegasus", "cow-e2e");
+  auto& [character, preset, cache, mesh, regions, rest, lo, hi, motion, solver] = *shipped;
   ASSERT_EQ(motion.setup.handles.size(), 6u);  // all six mapped
-  auto solver = deform::make_solver("paper", cache);
-  std::vector<deform::Handle> handles;
-  for (int h : motion.setup.handles) handles.push_back({regions[static_cast<std::size_t>(h)]});
-  solver->set_handles(handles);
   std::vector<float> T = deform::identity_transforms(cache.transform_count());
   std::vector<float> X(static_cast<std::size_t>(cache.vertex_count()) * 3);
 
@@ -263,7 +241,7 @@ TEST(EndToEndShipped, CowPegasusFollowsTheHands) {
     EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(), 0.02 * diagonal)
         << foot << " follows a foot that stood still";
   }
-  fs::remove_all(dir);
+  fs::remove_all(character.cache.parent_path());
 }
 
 }  // namespace

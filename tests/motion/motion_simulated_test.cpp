@@ -16,6 +16,7 @@
 #include "firmware/geometry/mesh_io.hpp"
 #include "firmware/motion/motion.hpp"
 #include "firmware/simulate/kinect_simulator.hpp"
+#include "tests/motion/shipped_scene.hpp"
 
 namespace mimic::motion {
 namespace {
@@ -24,29 +25,11 @@ namespace fs = std::filesystem;
 
 TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
   const fs::path clip_file = "/usr/share/assimp/models/BVH/01_03.bvh";
-  const fs::path samples(MIMIC_SAMPLES_DIR);
   if (!fs::exists(clip_file)) GTEST_SKIP() << "assimp-testmodels not installed (" << clip_file << ")";
-  if (!fs::exists(samples / "meshes" / "armadillo.off"))
-    GTEST_SKIP() << "no sample meshes in " << samples << " (build the `samples` target)";
-  const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion" / "simulated-e2e";
-  fs::create_directories(dir);
-  config::LoadOptions options;
-  options.variables["MIMIC_SAMPLES"] = samples.string();
-  options.variables["MIMIC_CACHE"] = dir.string();
-  const config::Character character = config::load_character(
-      fs::path(MIMIC_SOURCE_DIR) / "configs" / "characters" / "armadillo.toml", options);
-  const config::Preset preset = config::load_preset_named(character, "mirror", options);
-  deform::bake(config::read_rest_mesh(character.mesh), {}, 0, character.cache);
-  const auto cache = deform::CharacterCache::open(character.cache);
-  const geometry::TriMesh mesh = deform::cache_mesh(cache);
-  const auto regions = config::resolve_handle_regions(character, mesh);
-  const auto rest = config::region_centroids(mesh, regions);
-  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-  Motion motion = make_motion(character, preset, rest, lo, hi);
-  auto solver = deform::make_solver("paper", cache);
-  std::vector<deform::Handle> handles;
-  for (int h : motion.setup.handles) handles.push_back({regions[static_cast<std::size_t>(h)]});
-  solver->set_handles(handles);
+  if (const std::string missing = e2e::shipped_samples_missing("armadillo"); !missing.empty())
+    GTEST_SKIP() << missing;
+  const auto shipped = e2e::load_shipped_scene("armadillo", "mirror", "simulated-e2e");
+  auto& [character, preset, cache, mesh, regions, rest, lo, hi, motion, solver] = *shipped;
   std::vector<float> T = deform::identity_transforms(cache.transform_count());
   std::vector<float> X(static_cast<std::size_t>(cache.vertex_count()) * 3);
 
@@ -115,7 +98,7 @@ TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
     EXPECT_GT(std::sqrt(motion2[f] / (frames - 10)), 0.005 * (hi - lo).norm()) << name << " moved";
     EXPECT_LT(relative, 0.1) << name;  // measured 1.4-3 % (filter lag, solver residual)
   }
-  fs::remove_all(dir);
+  fs::remove_all(character.cache.parent_path());
 }
 
 }  // namespace
