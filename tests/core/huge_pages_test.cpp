@@ -1,5 +1,6 @@
 // restart_with_huge_page_heap (firmware/core/huge_pages.hpp): the restarted program has the
-// tunable, its own arguments, and any tunable it was given; the restart can be refused.
+// tunables (and they take effect: a 16 MB block comes from the heap, not from an mmap), its own
+// arguments, and any tunable it was given; the restart can be refused.
 #include <cstdio>
 #include <string>
 
@@ -10,6 +11,11 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 
 namespace {
+
+constexpr const char* kTunables =
+    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
+    "glibc.malloc.trim_threshold=4294967295:glibc.malloc.top_pad=67108864:"
+    "glibc.malloc.arena_max=1";
 
 std::string run(const std::string& environment) {
   const std::string command = environment + " " + HUGE_PAGES_CHILD + " 'two words' -x 2>&1";
@@ -27,7 +33,8 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
 #if defined(__SANITIZE_ADDRESS__)
   EXPECT_THAT(out, HasSubstr("tunables=(unset)"));  // the sanitizer's allocator: no restart
 #else
-  EXPECT_THAT(out, HasSubstr("tunables=glibc.malloc.hugetlb=1\n"));
+  EXPECT_THAT(out, HasSubstr(std::string("tunables=") + kTunables + "\n"));
+  EXPECT_THAT(out, HasSubstr("mmapped=0\n"));  // the heap, not a fresh mmap
 #endif
   EXPECT_THAT(out, HasSubstr("arg=two words\narg=-x\n"));
 }
@@ -35,12 +42,15 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
 TEST(HugePages, KeepsOtherTunablesAndCanBeTurnedOff) {
 #if !defined(__SANITIZE_ADDRESS__)
   EXPECT_THAT(run("env -u MIMIC_NO_HUGE_PAGES GLIBC_TUNABLES=glibc.malloc.check=0"),
-              HasSubstr("tunables=glibc.malloc.check=0:glibc.malloc.hugetlb=1\n"));
+              HasSubstr(std::string("tunables=glibc.malloc.check=0:") + kTunables + "\n"));
   EXPECT_THAT(run("env GLIBC_TUNABLES=glibc.malloc.hugetlb=0"),
               HasSubstr("tunables=glibc.malloc.hugetlb=0\n"));  // already decided: left alone
 #endif
-  EXPECT_THAT(run("env -u GLIBC_TUNABLES MIMIC_NO_HUGE_PAGES=1"),
-              AllOf(HasSubstr("tunables=(unset)"), Not(HasSubstr("hugetlb"))));
+  const std::string off = run("env -u GLIBC_TUNABLES MIMIC_NO_HUGE_PAGES=1");
+  EXPECT_THAT(off, AllOf(HasSubstr("tunables=(unset)"), Not(HasSubstr("hugetlb"))));
+#if !defined(__SANITIZE_ADDRESS__)
+  EXPECT_THAT(off, AllOf(HasSubstr("mmapped="), Not(HasSubstr("mmapped=0\n"))));  // glibc's default: mmapped
+#endif
 }
 
 }  // namespace
