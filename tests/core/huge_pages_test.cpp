@@ -49,7 +49,8 @@ TEST(HugePages, KeepsOtherTunablesAndCanBeTurnedOff) {
   const std::string off = run("env -u GLIBC_TUNABLES MIMIC_NO_HUGE_PAGES=1");
   EXPECT_THAT(off, AllOf(HasSubstr("tunables=(unset)"), Not(HasSubstr("hugetlb"))));
 #if !defined(__SANITIZE_ADDRESS__)
-  EXPECT_THAT(off, AllOf(HasSubstr("mmapped="), Not(HasSubstr("mmapped=0\n"))));  // glibc's default: mmapped
+  EXPECT_THAT(off, AllOf(HasSubstr("mmapped="),
+                         Not(HasSubstr("mmapped=0\n"))));  // glibc's default: mmapped
 #endif
 }
 
