@@ -7,6 +7,19 @@ include(GoogleTest)
 set(MIMIC_SAMPLES_DIR ${CMAKE_BINARY_DIR}/samples CACHE PATH "Sample meshes fetched at build time")
 get_filename_component(MIMIC_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 
+# On a cross build the tests run under the toolchain's emulator (qemu-user). A test that starts a
+# program of its own must start it through the same emulator: MIMIC_TEST_EMULATOR is that command
+# line ("" on a native build). Mesa's llvmpipe JIT crashes under qemu-user on this host kind
+# (SIGSEGV in its first draw), so emulated tests draw with softpipe: the same EGL/GLES path,
+# Mesa's reference rasterizer.
+if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
+  list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " MIMIC_TEST_EMULATOR)
+  set(MIMIC_TEST_ENVIRONMENT "GALLIUM_DRIVER=softpipe")
+else()
+  set(MIMIC_TEST_EMULATOR "")
+  set(MIMIC_TEST_ENVIRONMENT "")
+endif()
+
 # mimic_add_test(NAME SOURCES ... DEPS ... [LABELS label] [TIMEOUT s])
 function(mimic_add_test name)
   cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;DEPS;LABELS" ${ARGN})
@@ -17,7 +30,8 @@ function(mimic_add_test name)
     MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}"
     MIMIC_SHARED_DATA_DIR="${MIMIC_SHARED_DATA_DIR}"
     MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-    MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    MIMIC_TEST_EMULATOR="${MIMIC_TEST_EMULATOR}")
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -31,6 +45,9 @@ function(mimic_add_test name)
   set(properties TIMEOUT ${ARG_TIMEOUT})
   if(ARG_LABELS)
     list(APPEND properties LABELS ${ARG_LABELS})
+  endif()
+  if(MIMIC_TEST_ENVIRONMENT)
+    list(APPEND properties ENVIRONMENT ${MIMIC_TEST_ENVIRONMENT})
   endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()

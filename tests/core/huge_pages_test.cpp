@@ -1,6 +1,8 @@
 // restart_with_huge_page_heap (firmware/core/huge_pages.hpp): the restarted program has the
 // tunables (and they take effect: a 16 MB block comes from the heap, not from an mmap), its own
-// arguments, and any tunable it was given; the restart can be refused.
+// arguments, and any tunable it was given; the restart can be refused. Under qemu-user (the cross
+// builds' tests) the exec of /proc/self/exe cannot start an emulated program again, so there the
+// test checks the other promise: the program goes on as it was started, nothing lost.
 #include <cstdio>
 #include <string>
 
@@ -12,13 +14,16 @@ using ::testing::Not;
 
 namespace {
 
+constexpr bool kEmulated = sizeof(MIMIC_TEST_EMULATOR) > 1;
+
 constexpr const char* kTunables =
     "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
     "glibc.malloc.trim_threshold=4294967295:glibc.malloc.top_pad=67108864:"
     "glibc.malloc.arena_max=1";
 
 std::string run(const std::string& environment) {
-  const std::string command = environment + " " + HUGE_PAGES_CHILD + " 'two words' -x 2>&1";
+  const std::string command =
+      environment + " " + MIMIC_TEST_EMULATOR + " " + HUGE_PAGES_CHILD + " 'two words' -x 2>&1";
   FILE* pipe = popen(command.c_str(), "r");
   if (!pipe) return "popen failed";
   std::string out;
@@ -33,6 +38,11 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
 #if defined(__SANITIZE_ADDRESS__)
   EXPECT_THAT(out, HasSubstr("tunables=(unset)"));  // the sanitizer's allocator: no restart
 #else
+  if (kEmulated) {
+    EXPECT_THAT(out, HasSubstr("tunables=(unset)"));  // no restart, and the program went on
+    EXPECT_THAT(out, HasSubstr("arg=two words\narg=-x\n"));
+    return;
+  }
   EXPECT_THAT(out, HasSubstr(std::string("tunables=") + kTunables + "\n"));
   EXPECT_THAT(out, HasSubstr("mmapped=0\n"));  // the heap, not a fresh mmap
 #endif
@@ -40,6 +50,7 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
 }
 
 TEST(HugePages, KeepsOtherTunablesAndCanBeTurnedOff) {
+  if (kEmulated) GTEST_SKIP() << "no restart under qemu-user (see the first test)";
 #if !defined(__SANITIZE_ADDRESS__)
   EXPECT_THAT(run("env -u MIMIC_NO_HUGE_PAGES GLIBC_TUNABLES=glibc.malloc.check=0"),
               HasSubstr(std::string("tunables=glibc.malloc.check=0:") + kTunables + "\n"));

@@ -2,10 +2,10 @@
 // change Mesa's environment before EGL loads a driver, so each runs in a child process of its own.
 #include <unistd.h>
 
-#include <cstdlib>
 #include <cstdio>
-#include <string>
+#include <cstdlib>
 #include <future>
+#include <string>
 #include <thread>
 
 #include <gtest/gtest.h>
@@ -34,16 +34,25 @@ TEST(RenderErrorsChild, DrawOneFrame) {
   }
 }
 
+// This test program's own path (under qemu-user, /proc/self/exe names the emulated program).
+std::string self_path() {
+  std::string path(4096, '\0');
+  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size());
+  path.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
+  return path;
+}
+
 // The child's error message, or what it printed when there was none.
 std::string error_in_child(const std::string& environment) {
   const std::string command = environment + " MIMIC_RENDER_ERROR_CHILD=1 EGL_LOG_LEVEL=fatal " +
-                              "/proc/" + std::to_string(getpid()) +
-                              "/exe --gtest_filter=RenderErrorsChild.DrawOneFrame 2>&1";
+                              MIMIC_TEST_EMULATOR + " " + self_path() +
+                              " --gtest_filter=RenderErrorsChild.DrawOneFrame 2>&1";
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) return "popen failed";
   std::string output;
   char buffer[512];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, child)) > 0;) output.append(buffer, n);
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, child)) > 0;)
+    output.append(buffer, n);
   pclose(child);
   const std::size_t at = output.find("MIMIC-ERROR: ");
   if (at == std::string::npos) return "no error; child printed: " + output;

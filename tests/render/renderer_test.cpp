@@ -21,13 +21,15 @@ struct Sample {
 };
 
 // The CGAL armadillo stands along +y facing -z; the man along +z facing -y.
-const Sample kArmadillo{"armadillo", Eigen::Vector3f::UnitY(), -Eigen::Vector3f::UnitZ(),
-                        {0.62f, 0.30f, 0.17f}};
-const Sample kMan{"man", Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitY(),
-                  {0.25f, 0.42f, 0.58f}};
+const Sample kArmadillo{
+    "armadillo", Eigen::Vector3f::UnitY(), -Eigen::Vector3f::UnitZ(), {0.62f, 0.30f, 0.17f}};
+const Sample kMan{
+    "man", Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitY(), {0.25f, 0.42f, 0.58f}};
 
 // For gtest's messages: the sample's name, not its bytes.
-void PrintTo(const Sample& s, std::ostream* os) { *os << s.name; }
+void PrintTo(const Sample& s, std::ostream* os) {
+  *os << s.name;
+}
 
 Look look_of(const Sample& s) {
   Look look;
@@ -54,8 +56,17 @@ TEST_P(Golden, RestAndBentPose) {
   const testing::SkinnedMesh mesh = testing::band_skin(path, s.up, 8);
   const Image rest = draw(mesh, look_of(s), testing::rest_pose(mesh));
   const Image bent = draw(mesh, look_of(s), testing::bend_pose(mesh, 50.0f));
-  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_rest", rest), "");
-  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_bent", bent), "");
+  // The goldens are llvmpipe's. Emulated (the cross builds' tests draw with softpipe, see
+  // tests/CMakeLists.txt) the multisampled silhouettes come out a little differently: 0.6-0.9 % of
+  // the pixels over the threshold, SSIM 0.993-0.995 (arm64 under qemu); so there at most 1.5 %
+  // and SSIM 0.99.
+  ImageTolerance tolerance;
+  if (sizeof(MIMIC_TEST_EMULATOR) > 1) {
+    tolerance.max_fraction_over = 0.015;
+    tolerance.min_ssim = 0.99;
+  }
+  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_rest", rest, tolerance), "");
+  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_bent", bent, tolerance), "");
   // The bend must show: the two frames are not the same picture.
   EXPECT_LT(compare_images(rest, bent).ssim, 0.95);
 }
@@ -151,7 +162,8 @@ TEST(Framing, FillsTheFrameAtAnyAspect) {
     EXPECT_LT(x1, w - 1);
     EXPECT_GT(y0, 0);
     EXPECT_LT(y1, h - 1);
-    const double fill_y = static_cast<double>(y1 - y0) / h, fill_x = static_cast<double>(x1 - x0) / w;
+    const double fill_y = static_cast<double>(y1 - y0) / h,
+                 fill_x = static_cast<double>(x1 - x0) / w;
     EXPECT_GT(std::max(fill_x, fill_y), 0.6) << w << "x" << h;
     EXPECT_NEAR((x0 + x1) / 2.0, w / 2.0, w * 0.08) << w << "x" << h;
   }
