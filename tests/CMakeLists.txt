@@ -11,7 +11,7 @@ get_filename_component(MIMIC_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/dat
 # program of its own must start it through the same emulator: MIMIC_TEST_EMULATOR is that command
 # line ("" on a native build). Mesa's llvmpipe JIT crashes under qemu-user on this host kind
 # (SIGSEGV in its first draw), so emulated tests draw with softpipe: the same EGL/GLES path,
-# Mesa's reference rasterizer.
+# Mesa's reference rasterizer, checked against its own goldens (tests/render/golden/softpipe/).
 if(CMAKE_CROSSCOMPILING AND CMAKE_CROSSCOMPILING_EMULATOR)
   list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " MIMIC_TEST_EMULATOR)
   set(MIMIC_TEST_ENVIRONMENT "GALLIUM_DRIVER=softpipe")

@@ -24,8 +24,8 @@ deform::BlendSkin SkinnedMesh::skin() const {
 }
 
 std::filesystem::path sample_mesh(const std::string& name) {
-  const std::filesystem::path path = std::filesystem::path(MIMIC_SAMPLES_DIR) / "meshes" /
-                                     (name + ".off");
+  const std::filesystem::path path =
+      std::filesystem::path(MIMIC_SAMPLES_DIR) / "meshes" / (name + ".off");
   return std::filesystem::exists(path) ? path : std::filesystem::path();
 }
 
@@ -68,7 +68,8 @@ SkinnedMesh band_skin(const std::filesystem::path& off, const Eigen::Vector3f& u
   SkinnedMesh m;
   m.rest.resize(static_cast<std::size_t>(mesh.V.size()));
   for (int v = 0; v < mesh.vertex_count(); ++v)
-    for (int c = 0; c < 3; ++c) m.rest[3 * static_cast<std::size_t>(v) + c] = static_cast<float>(mesh.V(v, c));
+    for (int c = 0; c < 3; ++c)
+      m.rest[3 * static_cast<std::size_t>(v) + c] = static_cast<float>(mesh.V(v, c));
   m.faces.assign(mesh.F.data(), mesh.F.data() + mesh.F.size());
   skin_bands(m, up, bands, pad_slots);
   return m;
@@ -80,8 +81,10 @@ SkinnedMesh generated_figure(int bands) {
   constexpr float pi = std::numbers::pi_v<float>;
   SkinnedMesh m;
   auto radius = [&](float y) {
-    const float body = 0.25f * std::sqrt(std::max(0.0f, 1.0f - std::pow((y - 0.45f) / 0.47f, 2.0f)));
-    const float head = 0.17f * std::sqrt(std::max(0.0f, 1.0f - std::pow((y - 1.05f) / 0.17f, 2.0f)));
+    const float body =
+        0.25f * std::sqrt(std::max(0.0f, 1.0f - std::pow((y - 0.45f) / 0.47f, 2.0f)));
+    const float head =
+        0.17f * std::sqrt(std::max(0.0f, 1.0f - std::pow((y - 1.05f) / 0.17f, 2.0f)));
     return std::max({body, head, 0.07f * (y > 0.85f && y < 0.95f ? 1.0f : 0.0f)});
   };
   m.rest.insert(m.rest.end(), {0.0f, 0.0f, 0.0f});  // bottom pole
@@ -96,7 +99,8 @@ SkinnedMesh generated_figure(int bands) {
   m.rest.insert(m.rest.end(), {0.0f, 1.22f, 0.0f});  // top pole
   const int top = static_cast<int>(m.rest.size() / 3) - 1;
   auto ring = [&](int r, int s) { return 1 + (r - 1) * kSegments + (s % kSegments); };
-  for (int s = 0; s < kSegments; ++s) m.faces.insert(m.faces.end(), {0, ring(1, s + 1), ring(1, s)});
+  for (int s = 0; s < kSegments; ++s)
+    m.faces.insert(m.faces.end(), {0, ring(1, s + 1), ring(1, s)});
   for (int r = 1; r + 1 < kRings; ++r)
     for (int s = 0; s < kSegments; ++s) {
       m.faces.insert(m.faces.end(), {ring(r, s), ring(r, s + 1), ring(r + 1, s + 1)});
@@ -120,8 +124,8 @@ std::vector<float> bend_pose(const SkinnedMesh& mesh, float degrees) {
   const auto V = mesh.rest.size() / 3;
   float lo = INFINITY, hi = -INFINITY;
   for (std::size_t v = 0; v < V; ++v) {
-    const float h = mesh.up.dot(
-        Eigen::Vector3f(mesh.rest[3 * v], mesh.rest[3 * v + 1], mesh.rest[3 * v + 2]));
+    const float h =
+        mesh.up.dot(Eigen::Vector3f(mesh.rest[3 * v], mesh.rest[3 * v + 1], mesh.rest[3 * v + 2]));
     lo = std::min(lo, h);
     hi = std::max(hi, h);
   }
@@ -131,10 +135,12 @@ std::vector<float> bend_pose(const SkinnedMesh& mesh, float degrees) {
   const Eigen::Vector3f axis = mesh.up.cross(side).normalized();
   std::vector<float> out(static_cast<std::size_t>(mesh.transforms) * 12);
   Eigen::Affine3f chain = Eigen::Affine3f::Identity();
-  const float step = degrees / static_cast<float>(mesh.transforms - 1) * std::numbers::pi_v<float> / 180.0f;
+  const float step =
+      degrees / static_cast<float>(mesh.transforms - 1) * std::numbers::pi_v<float> / 180.0f;
   for (int b = 0; b < mesh.transforms; ++b) {
     if (b > 0) {
-      const float h = lo + (hi - lo) * (static_cast<float>(b) - 0.5f) / static_cast<float>(mesh.transforms - 1);
+      const float h =
+          lo + (hi - lo) * (static_cast<float>(b) - 0.5f) / static_cast<float>(mesh.transforms - 1);
       const Eigen::Vector3f pivot = h * mesh.up;
       chain = chain * Eigen::Translation3f(pivot) * Eigen::AngleAxisf(step, axis) *
               Eigen::Translation3f(-pivot);
@@ -155,10 +161,16 @@ void save_output(const std::string& name, const Image& image) {
 std::string check_golden(const std::string& name, const Image& image,
                          const ImageTolerance& tolerance) {
   save_output(name, image);
-  const std::filesystem::path golden =
-      std::filesystem::path(MIMIC_SOURCE_DIR) / "tests" / "render" / "golden" / (name + ".png");
+  // Goldens are per rasterizer: llvmpipe's (Mesa's default) in golden/, softpipe's (the cross
+  // builds' tests under qemu, tests/CMakeLists.txt) in golden/softpipe/.
+  const char* driver = std::getenv("GALLIUM_DRIVER");
+  std::filesystem::path dir =
+      std::filesystem::path(MIMIC_SOURCE_DIR) / "tests" / "render" / "golden";
+  if (driver != nullptr && std::string(driver) == "softpipe") dir /= "softpipe";
+  const std::filesystem::path golden = dir / (name + ".png");
   const char* update = std::getenv("MIMIC_UPDATE_GOLDEN");
   if (update != nullptr && std::string(update) == "1") {
+    std::filesystem::create_directories(dir);
     write_png(golden, image);
     return "";
   }
@@ -174,4 +186,6 @@ std::string check_golden(const std::string& name, const Image& image,
 // Mesa's llvmpipe keeps some allocations for the life of the process (its shader cache and
 // thread pool): LeakSanitizer would report them as ours. Its other checks stay on under ASan.
 extern "C" const char* __lsan_default_options();
-extern "C" const char* __lsan_default_options() { return "detect_leaks=0"; }
+extern "C" const char* __lsan_default_options() {
+  return "detect_leaks=0";
+}

@@ -49,7 +49,8 @@ std::vector<float> rest_pose(const SkinnedMesh& mesh);
 // viewer, around the height of the band, chained so the body curves smoothly.
 std::vector<float> bend_pose(const SkinnedMesh& mesh, float degrees);
 
-// Compares `image` with tests/render/golden/NAME.png within `tolerance`; with
+// Compares `image` with tests/render/golden/NAME.png (golden/softpipe/NAME.png when
+// GALLIUM_DRIVER=softpipe: each rasterizer has its own goldens) within `tolerance`; with
 // MIMIC_UPDATE_GOLDEN=1 in the environment, rewrites the golden instead. Writes the image to
 // <build>/render-output/NAME.png either way. Returns a message for a failed check, or "".
 std::string check_golden(const std::string& name, const Image& image,

@@ -56,17 +56,8 @@ TEST_P(Golden, RestAndBentPose) {
   const testing::SkinnedMesh mesh = testing::band_skin(path, s.up, 8);
   const Image rest = draw(mesh, look_of(s), testing::rest_pose(mesh));
   const Image bent = draw(mesh, look_of(s), testing::bend_pose(mesh, 50.0f));
-  // The goldens are llvmpipe's. Emulated (the cross builds' tests draw with softpipe, see
-  // tests/CMakeLists.txt) the multisampled silhouettes come out a little differently: 0.6-0.9 % of
-  // the pixels over the threshold, SSIM 0.993-0.995 (arm64 under qemu); so there at most 1.5 %
-  // and SSIM 0.99.
-  ImageTolerance tolerance;
-  if (sizeof(MIMIC_TEST_EMULATOR) > 1) {
-    tolerance.max_fraction_over = 0.015;
-    tolerance.min_ssim = 0.99;
-  }
-  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_rest", rest, tolerance), "");
-  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_bent", bent, tolerance), "");
+  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_rest", rest), "");
+  EXPECT_EQ(testing::check_golden(std::string(s.name) + "_bent", bent), "");
   // The bend must show: the two frames are not the same picture.
   EXPECT_LT(compare_images(rest, bent).ssim, 0.95);
 }
