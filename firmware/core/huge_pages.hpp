@@ -18,6 +18,15 @@
 // Not for the daemon: its frame loop allocates nothing, and systemd sets its environment.
 namespace mimic {
 
+// What the restart appends to GLIBC_TUNABLES. Huge pages, and a heap that keeps what it was given:
+// blocks up to 32 MB come from the heap rather than from fresh mmaps, the heap is not trimmed back
+// to the kernel (64 MB of slack when it grows), and the tool's few threads share the one heap, so
+// memory freed by one phase is what the next phase gets, already faulted in.
+inline constexpr const char* kHeapTunables =
+    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
+    "glibc.malloc.trim_threshold=4294967295:glibc.malloc.top_pad=67108864:"
+    "glibc.malloc.arena_max=1";
+
 void restart_with_huge_page_heap(char** argv);
 
 }  // namespace mimic

@@ -9,17 +9,14 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "firmware/core/huge_pages.hpp"
+
 using ::testing::HasSubstr;
 using ::testing::Not;
 
 namespace {
 
 constexpr bool kEmulated = sizeof(MIMIC_TEST_EMULATOR) > 1;
-
-constexpr const char* kTunables =
-    "glibc.malloc.hugetlb=1:glibc.malloc.mmap_threshold=33554432:"
-    "glibc.malloc.trim_threshold=4294967295:glibc.malloc.top_pad=67108864:"
-    "glibc.malloc.arena_max=1";
 
 std::string run(const std::string& environment) {
   const std::string command =
@@ -43,7 +40,7 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
     EXPECT_THAT(out, HasSubstr("arg=two words\narg=-x\n"));
     return;
   }
-  EXPECT_THAT(out, HasSubstr(std::string("tunables=") + kTunables + "\n"));
+  EXPECT_THAT(out, HasSubstr(std::string("tunables=") + mimic::kHeapTunables + "\n"));
   EXPECT_THAT(out, HasSubstr("mmapped=0\n"));  // the heap, not a fresh mmap
 #endif
   EXPECT_THAT(out, HasSubstr("arg=two words\narg=-x\n"));
@@ -52,8 +49,9 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
 TEST(HugePages, KeepsOtherTunablesAndCanBeTurnedOff) {
   if (kEmulated) GTEST_SKIP() << "no restart under qemu-user (see the first test)";
 #if !defined(__SANITIZE_ADDRESS__)
-  EXPECT_THAT(run("env -u MIMIC_NO_HUGE_PAGES GLIBC_TUNABLES=glibc.malloc.check=0"),
-              HasSubstr(std::string("tunables=glibc.malloc.check=0:") + kTunables + "\n"));
+  EXPECT_THAT(
+      run("env -u MIMIC_NO_HUGE_PAGES GLIBC_TUNABLES=glibc.malloc.check=0"),
+      HasSubstr(std::string("tunables=glibc.malloc.check=0:") + mimic::kHeapTunables + "\n"));
   EXPECT_THAT(run("env GLIBC_TUNABLES=glibc.malloc.hugetlb=0"),
               HasSubstr("tunables=glibc.malloc.hugetlb=0\n"));  // already decided: left alone
 #endif
