@@ -42,7 +42,7 @@ struct DepthFrame {
   std::vector<std::uint8_t> rgb;       // kDepthPixels * 3, or empty
   AccelSample accel;                   // the last accelerometer reading before this frame
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // m/s^2, camera axes; zero = no reading yet
-  double tilt_degrees = 0;             // motor angle, positive looking up
+  double tilt_degrees = 0;                            // motor angle, positive looking up
 };
 
 }  // namespace mimic::capture

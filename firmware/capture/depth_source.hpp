@@ -44,9 +44,14 @@ class DeviceClock {
     if (started_ && ticks < last_ && last_ - ticks > 0x80000000u) high_ += 1ULL << 32;
     started_ = true;
     last_ = ticks;
-    return static_cast<std::uint64_t>(static_cast<double>(high_ + ticks) / kDeviceTicksPerSecond * 1e6);
+    return static_cast<std::uint64_t>(static_cast<double>(high_ + ticks) / kDeviceTicksPerSecond *
+                                      1e6);
   }
-  void reset() { started_ = false; high_ = 0; last_ = 0; }
+  void reset() {
+    started_ = false;
+    high_ = 0;
+    last_ = 0;
+  }
 
  private:
   bool started_ = false;

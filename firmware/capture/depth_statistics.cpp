@@ -9,8 +9,8 @@
 namespace mimic::capture {
 namespace {
 
-constexpr int kMaxGap = 40;      // a longer run of holes is not an edge's shadow
-constexpr int kEdgeWindow = 3;   // columns each side of an edge
+constexpr int kMaxGap = 40;     // a longer run of holes is not an edge's shadow
+constexpr int kEdgeWindow = 3;  // columns each side of an edge
 
 bool is_step(double near_mm, double far_mm) {
   return far_mm - near_mm > std::max(100.0, 0.08 * near_mm);
@@ -29,7 +29,8 @@ void row_edges(const std::uint16_t* row, DepthStatistics& s) {
       if (gap <= kMaxGap && (right_edge || left_edge)) {
         s.edge_count += 1;
         (right_edge ? s.holes_right : s.holes_left) += gap;
-        const int lo = std::max(0, prev - kEdgeWindow), hi = std::min(kDepthWidth - 1, u + kEdgeWindow);
+        const int lo = std::max(0, prev - kEdgeWindow),
+                  hi = std::min(kDepthWidth - 1, u + kEdgeWindow);
         for (int k = lo; k <= hi; ++k) {
           s.edge_pixels += 1;
           s.edge_holes += mm[row[k]] == 0;

@@ -17,8 +17,8 @@ struct DepthStatistics {
   double edge_count = 0;    // near/far transitions found
   double noise_sum_sq = 0;  // sum of squared residuals
   double noise_count = 0;
-  double edge_pixels = 0;   // pixels within 3 columns of an edge
-  double edge_holes = 0;    // of which holes
+  double edge_pixels = 0;  // pixels within 3 columns of an edge
+  double edge_holes = 0;   // of which holes
 
   // Share of the edge holes on the right side (0.5: even; > 0.5: right).
   double right_share() const;

@@ -25,9 +25,12 @@ constexpr std::size_t kRgbDataBytes = kDepthPixels * 3;
 
 const char* extension_of(char type) {
   switch (type) {
-    case 'd': return "pgm";
-    case 'r': return "ppm";
-    default: return "dump";
+    case 'd':
+      return "pgm";
+    case 'r':
+      return "ppm";
+    default:
+      return "dump";
   }
 }
 
@@ -55,9 +58,11 @@ DumpEntry parse_name(const std::string& name, const std::string& where) {
   }
   if (used != wall.size() || wall.empty())
     throw error_at(where, "'" + name + "': wall-clock '" + wall + "' is not a number");
-  if (stamp.empty() || stamp.size() > 10 || stamp.find_first_not_of("0123456789") != std::string::npos ||
+  if (stamp.empty() || stamp.size() > 10 ||
+      stamp.find_first_not_of("0123456789") != std::string::npos ||
       std::stoull(stamp) > 0xffffffffULL)
-    throw error_at(where, "'" + name + "': timestamp '" + stamp + "' is not a 32-bit unsigned number");
+    throw error_at(where,
+                   "'" + name + "': timestamp '" + stamp + "' is not a 32-bit unsigned number");
   e.timestamp = static_cast<std::uint32_t>(std::stoull(stamp));
   if (ext != extension_of(e.type))
     throw error_at(where, fmt::format("'{}': a '{}' file must end in .{}", name, e.type,
@@ -67,7 +72,8 @@ DumpEntry parse_name(const std::string& name, const std::string& where) {
 
 std::string read_whole(const fs::path& path) {
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw error_at(path.string(), "missing or not a regular file");
+  if (!fs::is_regular_file(path, ec))
+    throw error_at(path.string(), "missing or not a regular file");
   return read_file(path);
 }
 
@@ -82,8 +88,9 @@ std::size_t check_pnm_header(const std::string& bytes, const std::string& magic,
     throw error_at(path.string(), fmt::format("malformed header: expected \"{} {} {} {}\"", magic,
                                               kDepthWidth, kDepthHeight, maxval));
   if (w != kDepthWidth || h != kDepthHeight || mv != maxval)
-    throw error_at(path.string(), fmt::format("header says {}x{} maxval {}, expected {}x{} maxval {}",
-                                              w, h, mv, kDepthWidth, kDepthHeight, maxval));
+    throw error_at(path.string(),
+                   fmt::format("header says {}x{} maxval {}, expected {}x{} maxval {}", w, h, mv,
+                               kDepthWidth, kDepthHeight, maxval));
   const auto pos = static_cast<std::size_t>(in.tellg());
   if (pos >= bytes.size() || !std::isspace(static_cast<unsigned char>(bytes[pos])))
     throw error_at(path.string(), "malformed header: no whitespace after the maximum value");
@@ -94,11 +101,13 @@ void check_size(const std::string& bytes, std::size_t header, std::size_t data,
                 const fs::path& path) {
   const std::size_t want = header + data;
   if (bytes.size() < want)
-    throw error_at(path.string(), fmt::format("truncated: {} bytes, expected {} ({} header + {} data)",
-                                              bytes.size(), want, header, data));
+    throw error_at(path.string(),
+                   fmt::format("truncated: {} bytes, expected {} ({} header + {} data)",
+                               bytes.size(), want, header, data));
   if (bytes.size() > want)
-    throw error_at(path.string(), fmt::format("oversized: {} bytes, expected {} ({} header + {} data)",
-                                              bytes.size(), want, header, data));
+    throw error_at(path.string(),
+                   fmt::format("oversized: {} bytes, expected {} ({} header + {} data)",
+                               bytes.size(), want, header, data));
 }
 
 }  // namespace
@@ -142,7 +151,8 @@ DumpIndex read_dump_index(const fs::path& dir) {
       throw error_at(where, "wall-clock time goes backwards");
     index.entries.push_back(std::move(e));
   }
-  if (index.depth_count() == 0) throw error_at(index_path.string(), "lists no depth (d-*.pgm) file");
+  if (index.depth_count() == 0)
+    throw error_at(index_path.string(), "lists no depth (d-*.pgm) file");
   return index;
 }
 
@@ -154,8 +164,9 @@ std::vector<std::uint16_t> read_depth_file(const fs::path& path) {
   std::memcpy(raw.data(), bytes.data() + header, kDepthDataBytes);  // host order, as fakenect
   for (int i = 0; i < kDepthPixels; ++i)
     if (raw[i] > kMaxDisparity)
-      throw error_at(path.string(), fmt::format("pixel (u {}, v {}) holds {}, above the 11-bit maximum 2047",
-                                                i % kDepthWidth, i / kDepthWidth, raw[i]));
+      throw error_at(path.string(),
+                     fmt::format("pixel (u {}, v {}) holds {}, above the 11-bit maximum 2047",
+                                 i % kDepthWidth, i / kDepthWidth, raw[i]));
   return raw;
 }
 
@@ -208,9 +219,12 @@ DumpIndex validate_dump(const fs::path& dir) {
   DumpIndex index = read_dump_index(dir);
   for (const DumpEntry& e : index.entries) {
     const fs::path p = dir / e.file;
-    if (e.type == 'd') read_depth_file(p);
-    else if (e.type == 'r') read_rgb_file(p);
-    else read_accel_file(p);
+    if (e.type == 'd')
+      read_depth_file(p);
+    else if (e.type == 'r')
+      read_rgb_file(p);
+    else
+      read_accel_file(p);
   }
   return index;
 }
@@ -218,7 +232,8 @@ DumpIndex validate_dump(const fs::path& dir) {
 DumpWriter::DumpWriter(fs::path dir, bool overwrite) : dir_(std::move(dir)) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (!fs::is_directory(dir_)) throw error_at(dir_.string(), "cannot create the dump folder: " + ec.message());
+  if (!fs::is_directory(dir_))
+    throw error_at(dir_.string(), "cannot create the dump folder: " + ec.message());
   const fs::path index_path = dir_ / "INDEX.txt";
   if (fs::exists(index_path)) {
     if (!overwrite)
@@ -238,7 +253,9 @@ namespace {
 void write_file_unsynced(const fs::path& path, const std::string& bytes) {
   std::string tmpl = path.parent_path().string() + "/." + path.filename().string() + ".tmp-XXXXXX";
   const int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw error_at(path.string(), std::string("cannot create a temporary file: ") + std::strerror(errno));
+  if (fd < 0)
+    throw error_at(path.string(),
+                   std::string("cannot create a temporary file: ") + std::strerror(errno));
   const char* data = bytes.data();
   std::size_t left = bytes.size();
   while (left > 0) {
@@ -280,7 +297,8 @@ void DumpWriter::add_depth(double wallclock, std::uint32_t timestamp,
   ++depth_count_;
 }
 
-void DumpWriter::add_rgb(double wallclock, std::uint32_t timestamp, const std::vector<std::uint8_t>& rgb) {
+void DumpWriter::add_rgb(double wallclock, std::uint32_t timestamp,
+                         const std::vector<std::uint8_t>& rgb) {
   if (rgb.size() != static_cast<std::size_t>(kDepthPixels) * 3)
     throw Error(fmt::format("rgb frame has {} bytes, expected {}", rgb.size(), kDepthPixels * 3));
   add('r', wallclock, timestamp, rgb_file_bytes(rgb));

@@ -19,11 +19,11 @@
 namespace mimic::capture {
 
 struct DumpEntry {
-  char type = 'd';          // 'd' depth, 'r' rgb, 'a' accelerometer
-  double wallclock = 0;     // seconds
+  char type = 'd';       // 'd' depth, 'r' rgb, 'a' accelerometer
+  double wallclock = 0;  // seconds
   std::uint32_t timestamp = 0;
-  std::string file;         // name inside the dump folder
-  int line = 0;             // line in INDEX.txt (1-based)
+  std::string file;  // name inside the dump folder
+  int line = 0;      // line in INDEX.txt (1-based)
 };
 
 struct DumpIndex {
@@ -51,7 +51,8 @@ DumpIndex validate_dump(const std::filesystem::path& dir);
 
 // Writes a dump as fakenect-record does. Every data file is written atomically (whole or not at
 // all) and synced to disk before its line enters INDEX.txt; INDEX.txt itself is rewritten
-// atomically by flush() (and finish()), so a dump interrupted at any point is a valid, shorter dump.
+// atomically by flush() (and finish()), so a dump interrupted at any point is a valid, shorter
+// dump.
 class DumpWriter {
  public:
   // Creates `dir` if needed. Refuses a folder that already holds an INDEX.txt unless `overwrite`,
@@ -67,8 +68,7 @@ class DumpWriter {
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
-  void add(char type, double wallclock, std::uint32_t timestamp,
-           const std::string& bytes);
+  void add(char type, double wallclock, std::uint32_t timestamp, const std::string& bytes);
   std::filesystem::path dir_;
   std::string index_;
   int depth_count_ = 0;

@@ -43,7 +43,9 @@ void disparity_to_mm(std::span<const std::uint16_t> raw, std::span<std::uint16_t
   for (std::size_t i = 0; i < raw.size() && i < mm.size(); ++i) mm[i] = t[raw[i] & 2047];
 }
 
-double axial_noise_sigma_mm(double z_mm) { return 1.425e-6 * z_mm * z_mm; }
+double axial_noise_sigma_mm(double z_mm) {
+  return 1.425e-6 * z_mm * z_mm;
+}
 
 Eigen::Vector3d back_project(const Intrinsics& K, double u, double v, double z_mm) {
   return {(K.cx - u) * z_mm / K.fx, (K.cy - v) * z_mm / K.fy, z_mm};

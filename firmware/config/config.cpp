@@ -7,8 +7,8 @@
 #include <string_view>
 
 #include <fmt/format.h>
-#include <Eigen/Geometry>
 #include <toml++/toml.h>
+#include <Eigen/Geometry>
 
 #include "firmware/core/error.hpp"
 
@@ -134,8 +134,7 @@ class Reader {
     return number_of(*n, key, lo, hi);
   }
 
-  std::optional<double> number_of(const toml::node& n, std::string_view key, double lo,
-                                  double hi) {
+  std::optional<double> number_of(const toml::node& n, std::string_view key, double lo, double hi) {
     std::optional<double> v;
     if (n.is_integer()) v = static_cast<double>(n.as_integer()->get());
     if (n.is_floating_point()) v = n.as_floating_point()->get();
@@ -214,8 +213,8 @@ class Reader {
         if (it == options_.variables.end()) {
           std::string known;
           for (const auto& [k, v] : options_.variables) known += (known.empty() ? "" : ", ") + k;
-          error(at(n), fmt::format("'{}': unknown variable ${{{}}} (expected one of: {})", key,
-                                   var, known));
+          error(at(n), fmt::format("'{}': unknown variable ${{{}}} (expected one of: {})", key, var,
+                                   known));
           return std::nullopt;
         }
         out += it->second;
@@ -330,8 +329,8 @@ void read_display_transform(Reader& r, const toml::table& t, DisplayTransform& d
   if (!facing) r.error(r.at(*where), "'facing' must be one of +x -x +y -y +z -z");
   if (!up || !facing) return;
   if (std::abs(up->dot(*facing)) > 0.5) {
-    r.error(r.at(*where), fmt::format("'facing' ({}) must be perpendicular to 'up' ({})",
-                                      d.facing, d.up));
+    r.error(r.at(*where),
+            fmt::format("'facing' ({}) must be perpendicular to 'up' ({})", d.facing, d.up));
     return;
   }
   // Rows: the model-space directions of the view's x (right), y (up) and z (towards the viewer).
@@ -357,7 +356,8 @@ void read_handle(Reader& r, const toml::table& t, Character& c) {
   const bool has_center = t.get("center") != nullptr;
   if (has_vertices && (is_auto || has_center || t.get("radius"))) {
     r.error(h.where, fmt::format("handle '{}': give either 'vertices' or a region "
-                                 "('center' + 'radius', or 'auto' + 'radius'), not both", h.name));
+                                 "('center' + 'radius', or 'auto' + 'radius'), not both",
+                                 h.name));
   }
   if (has_vertices) {
     h.kind = RegionKind::vertices;
@@ -369,7 +369,8 @@ void read_handle(Reader& r, const toml::table& t, Character& c) {
       h.has_hint = true;
     } else if (!is_auto) {
       r.error(h.where, fmt::format("handle '{}' needs 'center' = [x, y, z] and 'radius' "
-                                   "(or 'vertices' = \"file\", or 'auto' = true)", h.name));
+                                   "(or 'vertices' = \"file\", or 'auto' = true)",
+                                   h.name));
     }
     if (auto v = r.number(t, "radius", 1e-9, 1e9, true, "handle '" + h.name + "'")) h.radius = *v;
     if (auto v = r.integer(t, "rank", 0, 63, false, "[[handle]]")) {
@@ -422,15 +423,15 @@ std::optional<AxisMask> mask_of(const std::string& s) {
 }
 
 void read_filter(Reader& r, const toml::table& t, FilterParams& f) {
-  r.only_keys(t, {"beta", "gamma", "prediction", "jitter_radius", "max_deviation",
-                  "reacquire_seconds"}, "[filter]");
+  r.only_keys(
+      t, {"beta", "gamma", "prediction", "jitter_radius", "max_deviation", "reacquire_seconds"},
+      "[filter]");
   if (auto v = r.number(t, "beta", 1e-3, 1, false, "[filter]")) f.beta = *v;
   if (auto v = r.number(t, "gamma", 0, 1, false, "[filter]")) f.gamma = *v;
   if (auto v = r.number(t, "prediction", 0, 10, false, "[filter]")) f.prediction = *v;
   if (auto v = r.number(t, "jitter_radius", 0, 500, false, "[filter]")) f.jitter_radius = *v;
   if (auto v = r.number(t, "max_deviation", 0, 2000, false, "[filter]")) f.max_deviation = *v;
-  if (auto v = r.number(t, "reacquire_seconds", 0, 10, false, "[filter]"))
-    f.reacquire_seconds = *v;
+  if (auto v = r.number(t, "reacquire_seconds", 0, 10, false, "[filter]")) f.reacquire_seconds = *v;
 }
 
 void read_mapping(Reader& r, const toml::table& t, const Character& c, Preset& p) {
@@ -443,8 +444,8 @@ void read_mapping(Reader& r, const toml::table& t, const Character& c, Preset& p
       std::string names;
       for (const auto& h : c.handles) names += (names.empty() ? "" : ", ") + h.name;
       r.error(r.at(*t.get("handle")),
-              fmt::format("'{}' is not a handle of character '{}' (expected one of: {})",
-                          m.handle, c.name, names));
+              fmt::format("'{}' is not a handle of character '{}' (expected one of: {})", m.handle,
+                          c.name, names));
     } else if (c.handles[static_cast<std::size_t>(c.handle_index(m.handle))].anchor) {
       r.error(r.at(*t.get("handle")),
               fmt::format("handle '{}' is a fixed anchor of '{}'; it cannot follow a joint",
@@ -454,12 +455,14 @@ void read_mapping(Reader& r, const toml::table& t, const Character& c, Preset& p
       if (other.handle == m.handle)
         r.error(r.at(*t.get("handle")),
                 fmt::format("handle '{}' is mapped twice (list several joints in 'joints' "
-                            "instead)", m.handle));
+                            "instead)",
+                            m.handle));
   }
   const toml::node* one = t.get("joint");
   const toml::node* many = t.get("joints");
   if ((one != nullptr) == (many != nullptr)) {
-    r.error(m.where, "[[map]] needs exactly one of 'joint' = \"Name\" or 'joints' = [\"A\", \"B\"]");
+    r.error(m.where,
+            "[[map]] needs exactly one of 'joint' = \"Name\" or 'joints' = [\"A\", \"B\"]");
   } else if (one) {
     if (auto j = r.joint(*one, "joint")) m.joints.push_back(*j);
   } else if (const toml::array* a = many->as_array(); a && !a->empty()) {
@@ -490,8 +493,10 @@ Preset read_preset_table(Reader& r, const toml::table& root, const Character& c)
   Preset p;
   p.file = r.file();
   p.where = r.at_file();
-  r.only_keys(root, {"name", "description", "mirror", "reference", "gain", "box_margin",
-                     "rest_seconds", "filter", "map", "anchors"}, "a preset file");
+  r.only_keys(root,
+              {"name", "description", "mirror", "reference", "gain", "box_margin", "rest_seconds",
+               "filter", "map", "anchors"},
+              "a preset file");
   p.name = r.string(root, "name", false, "a preset file").value_or(r.file().stem().string());
   p.description = r.string(root, "description", false, "a preset file").value_or("");
   if (auto v = r.boolean(root, "mirror")) p.mirror = *v;
@@ -511,11 +516,13 @@ Preset read_preset_table(Reader& r, const toml::table& root, const Character& c)
     for (const auto& [name, node] : *list) {
       if (c.handle_index(name) < 0)
         r.error(r.at(*node), fmt::format("'{}' is not a handle of character '{}' (anchors name "
-                                         "handles to hold still)", name, c.name));
+                                         "handles to hold still)",
+                                         name, c.name));
       for (const auto& m : p.mappings)
         if (m.handle == name)
           r.error(r.at(*node), fmt::format("handle '{}' is both mapped and anchored (expected "
-                                           "one or the other)", name));
+                                           "one or the other)",
+                                           name));
       p.anchors.push_back(name);
     }
   }
@@ -541,7 +548,8 @@ std::optional<ButtonAction> read_action(Reader& r, const toml::table& t, std::st
   if (!a)
     r.error(r.at(*t.get(key)),
             fmt::format("'{}' is \"{}\" (expected next_character, previous_character, "
-                        "next_preset, previous_preset, reset or none)", key, *s));
+                        "next_preset, previous_preset, reset or none)",
+                        key, *s));
   return a;
 }
 
@@ -650,8 +658,10 @@ Appliance read_appliance(const fs::path& file, const LoadOptions& options, Diagn
   a.file = r.file();
   auto root = r.parse();
   if (!root) return a;
-  r.only_keys(*root, {"solver", "solver_iterations", "display", "kinect", "logging", "buttons",
-                      "character"}, "the appliance file");
+  r.only_keys(
+      *root,
+      {"solver", "solver_iterations", "display", "kinect", "logging", "buttons", "character"},
+      "the appliance file");
   if (auto v = r.string(*root, "solver", false, "the appliance file")) {
     if (*v == "paper" || *v == "arap")
       a.solver = *v;
@@ -691,7 +701,8 @@ Appliance read_appliance(const fs::path& file, const LoadOptions& options, Diagn
           std::string known;
           for (const auto& p : all) known += (known.empty() ? "" : ", ") + p.name;
           r.error(r.at(*node), fmt::format("character '{}' has no preset '{}' (expected one of: "
-                                           "{})", ac.character.name, name, known));
+                                           "{})",
+                                           ac.character.name, name, known));
         }
       }
     } else {
@@ -699,7 +710,8 @@ Appliance read_appliance(const fs::path& file, const LoadOptions& options, Diagn
     }
     if (ac.presets.empty())
       r.error(ac.where, fmt::format("character '{}' has no presets (its file lists them in "
-                                    "'presets')", ac.character.name));
+                                    "'presets')",
+                                    ac.character.name));
     a.characters.push_back(std::move(ac));
   }
   if (a.characters.empty())
@@ -726,8 +738,7 @@ Character load_character(const fs::path& file, const LoadOptions& options) {
 }
 
 Preset load_preset(const fs::path& file, const Character& character, const LoadOptions& options) {
-  return throwing<Preset>(
-      [&](Diagnostics& d) { return read_preset(file, character, options, d); });
+  return throwing<Preset>([&](Diagnostics& d) { return read_preset(file, character, options, d); });
 }
 
 Appliance load_appliance(const fs::path& file, const LoadOptions& options) {

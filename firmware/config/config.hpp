@@ -12,7 +12,8 @@
 //
 // Paths inside a file are relative to that file. "${VAR}" expands from LoadOptions::variables:
 // MIMIC_SAMPLES (the sample data: env MIMIC_SAMPLES, else the build tree's samples/ for a host
-// build, else the installed data dir) and MIMIC_CACHE (env MIMIC_CACHE, else ${MIMIC_SAMPLES}/caches).
+// build, else the installed data dir) and MIMIC_CACHE (env MIMIC_CACHE, else
+// ${MIMIC_SAMPLES}/caches).
 //
 // Units: model coordinates are the mesh file's; camera space is millimetres (core/skeleton.hpp).
 #include <array>
@@ -54,20 +55,20 @@ struct Diagnostics {
 
 // How a handle region is given (paper §3.3: "users can intuitively manipulate handles on a mesh").
 enum class RegionKind : std::uint8_t {
-  sphere,    // the vertices within `radius` of `center` (model coordinates)
-  vertices,  // the vertex indices listed in `vertex_file` (whitespace separated, 0-based)
-  automatic, // a geodesic extremity of the mesh (the one nearest `center`, or the
-             // `rank`-th farthest from the mesh's middle), plus the vertices within `radius` of it
+  sphere,     // the vertices within `radius` of `center` (model coordinates)
+  vertices,   // the vertex indices listed in `vertex_file` (whitespace separated, 0-based)
+  automatic,  // a geodesic extremity of the mesh (the one nearest `center`, or the
+              // `rank`-th farthest from the mesh's middle), plus the vertices within `radius` of it
 };
 
 struct HandleRegion {
   std::string name;  // unique within the character; presets refer to it
   RegionKind kind = RegionKind::sphere;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();  // sphere; automatic: the hint (if has_hint)
-  bool has_hint = false;                              // automatic: center was given
-  int rank = 0;                                       // automatic without a hint
-  double radius = 0;                                  // sphere, automatic (model units)
-  std::filesystem::path vertex_file;                  // vertices (resolved, absolute)
+  bool has_hint = false;                             // automatic: center was given
+  int rank = 0;                                      // automatic without a hint
+  double radius = 0;                                 // sphere, automatic (model units)
+  std::filesystem::path vertex_file;                 // vertices (resolved, absolute)
   bool anchor = false;  // a fixed anchor: holds still whatever the preset says (e.g. feet)
   Where where;          // the [[handle]] table
 };
@@ -106,11 +107,11 @@ struct Character {
 // Eq. 4 and the Kinect SDK's two clamps (NUI_TRANSFORM_SMOOTH_PARAMETERS: fJitterRadius,
 // fMaxDeviationRadius), and how an untracked joint is carried (motion/joint_filter.hpp).
 struct FilterParams {
-  double beta = 0.5;            // smoothing factor of the level, (0, 1]: 1 = no smoothing
-  double gamma = 0.5;           // trend smoothing factor, [0, 1]
-  double prediction = 0.0;      // frames of trend added to the output (0 = Eq. 4 exactly)
-  double jitter_radius = 30.0;  // mm: moves smaller than this are damped (0 = off)
-  double max_deviation = 60.0;  // mm: the output stays this close to the raw input (0 = off)
+  double beta = 0.5;               // smoothing factor of the level, (0, 1]: 1 = no smoothing
+  double gamma = 0.5;              // trend smoothing factor, [0, 1]
+  double prediction = 0.0;         // frames of trend added to the output (0 = Eq. 4 exactly)
+  double jitter_radius = 30.0;     // mm: moves smaller than this are damped (0 = off)
+  double max_deviation = 60.0;     // mm: the output stays this close to the raw input (0 = off)
   double reacquire_seconds = 0.3;  // a joint tracked again eases from its held position
 };
 
@@ -140,9 +141,9 @@ struct Preset {
   // Movements are taken relative to this joint so that walking about does not drag the
   // character; nullopt ("none") = raw camera movement, as in the paper.
   std::optional<Joint> reference = Joint::HipCenter;
-  double gain = 1.0;            // overall scale on top of the form scaling (Eq. 5)
-  double box_margin = 0.25;     // safety box: the rest bbox grown by this fraction of its diagonal
-  double rest_seconds = 1.0;    // user lost: ease back to rest over this long
+  double gain = 1.0;          // overall scale on top of the form scaling (Eq. 5)
+  double box_margin = 0.25;   // safety box: the rest bbox grown by this fraction of its diagonal
+  double rest_seconds = 1.0;  // user lost: ease back to rest over this long
   FilterParams filter;
   std::vector<Mapping> mappings;
   std::vector<std::string> anchors;  // handles this preset holds still (beside the character's)
@@ -154,7 +155,12 @@ struct Preset {
 // ---- appliance ------------------------------------------------------------------------------
 
 enum class ButtonAction : std::uint8_t {
-  next_character, previous_character, next_preset, previous_preset, reset, none
+  next_character,
+  previous_character,
+  next_preset,
+  previous_preset,
+  reset,
+  none
 };
 
 struct Button {

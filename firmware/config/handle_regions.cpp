@@ -64,7 +64,8 @@ std::vector<int> read_vertex_file(const HandleRegion& h, int vertex_count, Diagn
     text = read_file(h.vertex_file);
   } catch (const Error&) {
     diag.error(h.where, fmt::format("handle '{}': cannot read the vertex file {} (expected a "
-                                    "text file of vertex indices)", h.name, h.vertex_file.string()));
+                                    "text file of vertex indices)",
+                                    h.name, h.vertex_file.string()));
     return out;
   }
   int line = 1;
@@ -88,8 +89,8 @@ std::vector<int> read_vertex_file(const HandleRegion& h, int vertex_count, Diagn
         diag.error(w, fmt::format("'{}' is not a vertex index (expected an integer)",
                                   text.substr(i, end - i)));
       } else if (v < 0 || v >= vertex_count) {
-        diag.error(w, fmt::format("vertex {} is out of range (expected 0 .. {})", v,
-                                  vertex_count - 1));
+        diag.error(
+            w, fmt::format("vertex {} is out of range (expected 0 .. {})", v, vertex_count - 1));
       } else {
         out.push_back(static_cast<int>(v));
       }
@@ -171,23 +172,24 @@ std::vector<Region> resolve_handle_regions(const Character& character,
       }
       if (pick < 0) {
         diag.error(h.where, fmt::format("handle '{}': the mesh has {} geodesic extremities "
-                                        "(expected rank < {})", h.name, extrema.size(),
-                                        extrema.size()));
+                                        "(expected rank < {})",
+                                        h.name, extrema.size(), extrema.size()));
         continue;
       }
       regions[i] = sphere_region(mesh, mesh.V.row(pick), h.radius);
     }
     if (regions[i].empty() && h.kind != RegionKind::vertices) {
       const Eigen::RowVector3d c = h.center.transpose();
-      const double nearest = mesh.vertex_count() ? (mesh.V.rowwise() - c).rowwise().norm().minCoeff()
-                                                 : 0.0;
+      const double nearest =
+          mesh.vertex_count() ? (mesh.V.rowwise() - c).rowwise().norm().minCoeff() : 0.0;
       diag.error(h.where, fmt::format("handle '{}' selects no vertex (radius {} around [{}, {}, "
                                       "{}]; the nearest vertex is {:.4g} away: expected a centre "
-                                      "on the mesh or a larger radius)", h.name, h.radius,
-                                      c.x(), c.y(), c.z(), nearest));
+                                      "on the mesh or a larger radius)",
+                                      h.name, h.radius, c.x(), c.y(), c.z(), nearest));
     } else if (regions[i].empty() && diag.items.size() == reported) {
       diag.error(h.where, fmt::format("handle '{}': its vertex file lists no vertex (expected "
-                                      "at least one index)", h.name));
+                                      "at least one index)",
+                                      h.name));
     }
   }
   check_disjoint(character, regions, mesh.vertex_count(), diag);

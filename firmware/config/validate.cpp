@@ -23,7 +23,8 @@ CharacterCheck check_character(const Character& character, Diagnostics& diag) {
     diag.error(character.mesh_where,
                fmt::format("mesh file {} does not exist (expected an OFF file; ${{MIMIC_SAMPLES}} "
                            "is the sample data: run the build's sample fetch or set "
-                           "MIMIC_SAMPLES)", character.mesh.string()));
+                           "MIMIC_SAMPLES)",
+                           character.mesh.string()));
   } else {
     try {
       out.mesh = read_rest_mesh(character.mesh);
@@ -35,7 +36,8 @@ CharacterCheck check_character(const Character& character, Diagnostics& diag) {
         geometry::check_mesh(*out.mesh, character.mesh.string());
       } catch (const Error& e) {
         diag.error(character.mesh_where, fmt::format("the bake refuses this mesh: {} (expected "
-                                                     "a manifold mesh in one piece)", e.what()));
+                                                     "a manifold mesh in one piece)",
+                                                     e.what()));
       }
     }
   }
@@ -58,16 +60,19 @@ void check_preset(const Preset& preset, const Character& /*character*/, Diagnost
     if (preset.reference)
       for (Joint j : m.joints)
         if (j == *preset.reference)
-          diag.error(m.where, fmt::format("handle '{}' follows {}, the preset's reference joint: "
-                                          "its movement relative to itself is always zero "
-                                          "(expected another joint, or reference = \"none\")",
-                                          m.handle, kJointNames[static_cast<std::size_t>(index(j))]));
+          diag.error(m.where,
+                     fmt::format("handle '{}' follows {}, the preset's reference joint: "
+                                 "its movement relative to itself is always zero "
+                                 "(expected another joint, or reference = \"none\")",
+                                 m.handle, kJointNames[static_cast<std::size_t>(index(j))]));
     if (!m.axes.x && !m.axes.y && !m.axes.z)
       diag.error(m.where, fmt::format("handle '{}' has every axis masked (axes = \"-\"): it "
-                                      "never moves (expected at least one of x, y, z)", m.handle));
+                                      "never moves (expected at least one of x, y, z)",
+                                      m.handle));
     if (m.scale.isZero())
       diag.error(m.where, fmt::format("handle '{}' has scale 0: it never moves (expected a "
-                                      "non-zero scale)", m.handle));
+                                      "non-zero scale)",
+                                      m.handle));
   }
 }
 
@@ -77,11 +82,13 @@ void check_kinect(const Kinect& kinect, Diagnostics& diag) {
   if (!std::filesystem::is_directory(kinect.replay, ec))
     diag.error(kinect.replay_where,
                fmt::format("replay folder {} does not exist (expected a fakenect dump folder, as "
-                           "`mimic record` writes)", kinect.replay.string()));
+                           "`mimic record` writes)",
+                           kinect.replay.string()));
   else if (!std::filesystem::is_regular_file(kinect.replay / "INDEX.txt", ec))
     diag.error(kinect.replay_where,
                fmt::format("replay folder {} has no INDEX.txt (expected a fakenect dump folder, "
-                           "as `mimic record` writes)", kinect.replay.string()));
+                           "as `mimic record` writes)",
+                           kinect.replay.string()));
 }
 
 void check_appliance(const Appliance& appliance, Diagnostics& diag) {

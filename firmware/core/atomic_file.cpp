@@ -14,7 +14,9 @@
 namespace mimic {
 namespace {
 
-std::string errno_text() { return std::strerror(errno); }
+std::string errno_text() {
+  return std::strerror(errno);
+}
 
 void write_all(int fd, const std::byte* data, std::size_t size, const std::string& where) {
   while (size > 0) {
@@ -65,7 +67,8 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::span<const std::byte> bytes) {
-  write_file_atomic(path, [&](int fd) { write_all(fd, bytes.data(), bytes.size(), path.string()); });
+  write_file_atomic(path,
+                    [&](int fd) { write_all(fd, bytes.data(), bytes.size(), path.string()); });
 }
 
 void write_file_atomic(const std::filesystem::path& path, std::string_view text) {

@@ -17,17 +17,25 @@ bool under_journal() {
 
 const char* label(Level level) {
   switch (level) {
-    case Level::debug: return "debug";
-    case Level::info: return "info";
-    case Level::warning: return "warning";
-    case Level::error: return "error";
+    case Level::debug:
+      return "debug";
+    case Level::info:
+      return "info";
+    case Level::warning:
+      return "warning";
+    case Level::error:
+      return "error";
   }
   return "?";
 }
 }  // namespace
 
-void set_threshold(Level level) { g_threshold = level; }
-Level threshold() { return g_threshold; }
+void set_threshold(Level level) {
+  g_threshold = level;
+}
+Level threshold() {
+  return g_threshold;
+}
 
 void write(Level level, std::string_view message) {
   if (level > g_threshold) return;

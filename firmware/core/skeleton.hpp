@@ -15,20 +15,35 @@
 namespace mimic {
 
 enum class Joint : std::uint8_t {
-  HipCenter, Spine, ShoulderCenter, Head,
-  ShoulderLeft, ElbowLeft, WristLeft, HandLeft,
-  ShoulderRight, ElbowRight, WristRight, HandRight,
-  HipLeft, KneeLeft, AnkleLeft, FootLeft,
-  HipRight, KneeRight, AnkleRight, FootRight,
+  HipCenter,
+  Spine,
+  ShoulderCenter,
+  Head,
+  ShoulderLeft,
+  ElbowLeft,
+  WristLeft,
+  HandLeft,
+  ShoulderRight,
+  ElbowRight,
+  WristRight,
+  HandRight,
+  HipLeft,
+  KneeLeft,
+  AnkleLeft,
+  FootLeft,
+  HipRight,
+  KneeRight,
+  AnkleRight,
+  FootRight,
 };
 inline constexpr int kJointCount = 20;
 
 // Names as the SDK spells them (and as configs and truth.csv write them).
 inline constexpr std::array<std::string_view, kJointCount> kJointNames = {
-    "HipCenter",     "Spine",      "ShoulderCenter", "Head",       "ShoulderLeft",
-    "ElbowLeft",     "WristLeft",  "HandLeft",       "ShoulderRight", "ElbowRight",
-    "WristRight",    "HandRight",  "HipLeft",        "KneeLeft",   "AnkleLeft",
-    "FootLeft",      "HipRight",   "KneeRight",      "AnkleRight", "FootRight"};
+    "HipCenter",  "Spine",     "ShoulderCenter", "Head",          "ShoulderLeft",
+    "ElbowLeft",  "WristLeft", "HandLeft",       "ShoulderRight", "ElbowRight",
+    "WristRight", "HandRight", "HipLeft",        "KneeLeft",      "AnkleLeft",
+    "FootLeft",   "HipRight",  "KneeRight",      "AnkleRight",    "FootRight"};
 
 // The bone tree: kJointParent[j] is j's parent (HipCenter, the root, is its own parent).
 inline constexpr std::array<std::uint8_t, kJointCount> kJointParent = {
@@ -38,7 +53,9 @@ inline constexpr std::array<std::uint8_t, kJointCount> kJointParent = {
 inline constexpr std::array<std::uint8_t, kJointCount> kJointMirror = {
     0, 1, 2, 3, 8, 9, 10, 11, 4, 5, 6, 7, 16, 17, 18, 19, 12, 13, 14, 15};
 
-inline constexpr int index(Joint j) { return static_cast<int>(j); }
+inline constexpr int index(Joint j) {
+  return static_cast<int>(j);
+}
 
 inline std::optional<Joint> joint_from_name(std::string_view name) {
   for (int j = 0; j < kJointCount; ++j)

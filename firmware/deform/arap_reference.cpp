@@ -8,8 +8,8 @@
 #include <thread>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
 #include <xxhash.h>
+#include <Eigen/SparseCholesky>
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
@@ -225,8 +225,8 @@ ArapReferenceResult decode(const std::string& bytes, std::uint64_t key, int n,
     throw error_at(where, "not a mimic ARAP reference (bad magic)");
   }
   if (h.version != kRefVersion) {
-    throw error_at(where, "reference format version " + std::to_string(h.version) +
-                              ", expected " + std::to_string(kRefVersion));
+    throw error_at(where, "reference format version " + std::to_string(h.version) + ", expected " +
+                              std::to_string(kRefVersion));
   }
   if (h.key != key || h.vertex_count != static_cast<std::uint64_t>(n)) {
     throw error_at(where, "reference of another mesh, handle set or pose");

@@ -21,7 +21,8 @@ namespace {
 // Times consecutive phases into a BakeReport and announces each to the progress callback.
 class PhaseClock {
  public:
-  PhaseClock(BakeReport* report, const BakeProgress& progress) : report_(report), progress_(progress) {}
+  PhaseClock(BakeReport* report, const BakeProgress& progress)
+      : report_(report), progress_(progress) {}
   void start(const std::string& name) {
     stop();
     name_ = name;
@@ -30,7 +31,8 @@ class PhaseClock {
   }
   void stop() {
     if (name_.empty()) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - begin_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - begin_).count();
     if (report_) {
       report_->phases.push_back({name_, s});
       report_->total_seconds += s;

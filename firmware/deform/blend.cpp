@@ -11,7 +11,8 @@ namespace {
 
 // On x86-64 the loop is also compiled for AVX2+FMA and picked at load time (the bench machines and
 // desktops have it); the board (aarch64) gets NEON from the plain build.
-#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__)
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
+    !defined(__SANITIZE_ADDRESS__)
 #define MIMIC_BLEND_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define MIMIC_BLEND_CLONES
@@ -67,7 +68,8 @@ void blend_kernel(int vertex_count, int slots, const float* __restrict rest,
 
 }  // namespace
 
-void blend_vertices(const BlendSkin& skin, std::span<const float> transforms, std::span<float> out) {
+void blend_vertices(const BlendSkin& skin, std::span<const float> transforms,
+                    std::span<float> out) {
   const auto nv = static_cast<std::size_t>(skin.vertex_count);
   const auto nk = nv * static_cast<std::size_t>(skin.slots);
   if (skin.rest.size() != nv * 3 || skin.index.size() != nk || skin.weight.size() != nk)

@@ -19,9 +19,9 @@ inline constexpr int kTransformFloats = 12;
 
 // A read-only view; the arrays usually live in a mapped cache file.
 struct BlendSkin {
-  int vertex_count = 0;     // #V
-  int slots = 0;            // K, transforms blended per vertex
-  int transform_count = 0;  // T
+  int vertex_count = 0;                  // #V
+  int slots = 0;                         // K, transforms blended per vertex
+  int transform_count = 0;               // T
   std::span<const float> rest;           // #V by 3 rest positions
   std::span<const std::uint16_t> index;  // #V by K transform indices (< T)
   std::span<const float> weight;         // #V by K blend weights, each row sums to 1

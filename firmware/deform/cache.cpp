@@ -59,27 +59,39 @@ static_assert(sizeof(FileSection) == 88);
 
 std::size_t element_size(ElementType t) {
   switch (t) {
-    case ElementType::f32: return 4;
-    case ElementType::f64: return 8;
-    case ElementType::i32: return 4;
-    case ElementType::u16: return 2;
-    case ElementType::u8: return 1;
+    case ElementType::f32:
+      return 4;
+    case ElementType::f64:
+      return 8;
+    case ElementType::i32:
+      return 4;
+    case ElementType::u16:
+      return 2;
+    case ElementType::u8:
+      return 1;
   }
   return 0;
 }
 
 const char* type_name(ElementType t) {
   switch (t) {
-    case ElementType::f32: return "f32";
-    case ElementType::f64: return "f64";
-    case ElementType::i32: return "i32";
-    case ElementType::u16: return "u16";
-    case ElementType::u8: return "u8";
+    case ElementType::f32:
+      return "f32";
+    case ElementType::f64:
+      return "f64";
+    case ElementType::i32:
+      return "i32";
+    case ElementType::u16:
+      return "u16";
+    case ElementType::u8:
+      return "u8";
   }
   return "unknown";
 }
 
-std::size_t align_up(std::size_t n) { return (n + kCacheAlignment - 1) / kCacheAlignment * kCacheAlignment; }
+std::size_t align_up(std::size_t n) {
+  return (n + kCacheAlignment - 1) / kCacheAlignment * kCacheAlignment;
+}
 
 // A read-only private mapping of a whole file, unmapped on destruction.
 struct Mapping {
@@ -154,7 +166,8 @@ void CacheWriter::add(std::string name, std::span<const std::uint8_t> d, std::in
 }
 
 bool CacheWriter::has(std::string_view name) const {
-  return std::any_of(sections_.begin(), sections_.end(), [&](const Pending& p) { return p.name == name; });
+  return std::any_of(sections_.begin(), sections_.end(),
+                     [&](const Pending& p) { return p.name == name; });
 }
 
 std::vector<std::byte> CacheWriter::serialize(const CacheInfo& info) const {
@@ -188,10 +201,12 @@ std::vector<std::byte> CacheWriter::serialize(const CacheInfo& info) const {
   h.table_checksum = XXH3_64bits(table.data(), table.size() * sizeof(FileSection));
   h.header_checksum = XXH3_64bits(&h, kHeaderChecked);
   std::memcpy(out.data(), &h, sizeof h);
-  if (!table.empty()) std::memcpy(out.data() + table_offset, table.data(), table.size() * sizeof(FileSection));
+  if (!table.empty())
+    std::memcpy(out.data() + table_offset, table.data(), table.size() * sizeof(FileSection));
   for (std::size_t i = 0; i < sections_.size(); ++i)
     if (!sections_[i].bytes.empty())
-      std::memcpy(out.data() + table[i].offset, sections_[i].bytes.data(), sections_[i].bytes.size());
+      std::memcpy(out.data() + table[i].offset, sections_[i].bytes.data(),
+                  sections_[i].bytes.size());
   return out;
 }
 
@@ -217,14 +232,17 @@ CacheWriter standard_sections(const geometry::TriMesh& mesh, const ReducedSpace&
   w.add("skin.weight", all(space.skin_weight.data(), space.skin_weight.size()), nv, space.slots());
   const RowMatrixXf E = space.E.cast<float>();
   w.add("fields.E", all(E.data(), E.size()), nv, space.field_count());
-  w.add("fields.lambda", all(space.eigenvalues.data(), space.eigenvalues.size()), space.field_count(), 1);
+  w.add("fields.lambda", all(space.eigenvalues.data(), space.eigenvalues.size()),
+        space.field_count(), 1);
   w.add("fields.weights", all(space.field_weights.data(), space.field_weights.size()),
         space.field_count(), 1);
-  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> iso = space.isovalues;
+  const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> iso =
+      space.isovalues;
   w.add("fields.iso", all(iso.data(), iso.size()), space.field_count(), space.isoline_count());
   static_assert(sizeof(Control) == 3 * sizeof(std::int32_t));
-  w.add("controls", std::span(reinterpret_cast<const std::int32_t*>(space.controls.data()),
-                              space.controls.size() * 3),
+  w.add("controls",
+        std::span(reinterpret_cast<const std::int32_t*>(space.controls.data()),
+                  space.controls.size() * 3),
         space.transform_count(), 3);
   w.add("crossed.tri", all(space.crossed.data(), space.crossed.size()), space.crossed_count(), 1);
   w.add("crossed.offsets", std::span<const std::int32_t>(space.crossed_offsets),
@@ -258,9 +276,10 @@ void check_header(const CharacterCache::State& s, FileHeader& h) {
   if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
     throw s.fail("not a mimic character cache (bad magic; expected \"MIMICBK1\")");
   if (h.byte_order != kByteOrderMark)
-    throw s.fail(fmt::format("cache written with another byte order (mark {:#010x}, expected "
-                             "{:#010x}); bake it again on this machine",
-                             h.byte_order, kByteOrderMark));
+    throw s.fail(
+        fmt::format("cache written with another byte order (mark {:#010x}, expected "
+                    "{:#010x}); bake it again on this machine",
+                    h.byte_order, kByteOrderMark));
   if (h.version != kCacheFormatVersion)
     throw s.fail(fmt::format("cache format version {}, this build reads version {}; bake it again",
                              h.version, kCacheFormatVersion));
@@ -276,7 +295,8 @@ void check_header(const CharacterCache::State& s, FileHeader& h) {
   if (h.section_count > room)
     throw s.fail(fmt::format("corrupted cache: {} sections do not fit in {} bytes", h.section_count,
                              s.map.size));
-  if (XXH3_64bits(s.map.data + h.table_offset, h.section_count * sizeof(FileSection)) != h.table_checksum)
+  if (XXH3_64bits(s.map.data + h.table_offset, h.section_count * sizeof(FileSection)) !=
+      h.table_checksum)
     throw s.fail("corrupted cache: the section table checksum does not match");
 }
 
@@ -290,7 +310,8 @@ void check_sections(CharacterCache::State& s, const FileHeader& h) {
     if (len == 0 || len == kSectionNameBytes)
       throw s.fail(fmt::format("corrupted cache: section {} has no valid name", i));
     const std::string_view name(e.name, len);
-    if (!names.insert(name).second) throw s.fail(fmt::format("corrupted cache: section '{}' appears twice", name));
+    if (!names.insert(name).second)
+      throw s.fail(fmt::format("corrupted cache: section '{}' appears twice", name));
     const auto type = static_cast<ElementType>(e.type);
     const std::size_t es = element_size(type);
     if (es == 0) throw s.fail(fmt::format("section '{}': unknown element type {}", name, e.type));
@@ -302,9 +323,10 @@ void check_sections(CharacterCache::State& s, const FileHeader& h) {
                                e.rows, e.cols, type_name(type), e.bytes));
     if (e.offset % kCacheAlignment != 0 || e.offset < table_end || e.offset > s.map.size ||
         e.bytes > s.map.size - e.offset)
-      throw s.fail(fmt::format("truncated or corrupted cache: section '{}' at {} (+{} bytes) is "
-                               "outside the {} byte file or misaligned",
-                               name, e.offset, e.bytes, s.map.size));
+      throw s.fail(
+          fmt::format("truncated or corrupted cache: section '{}' at {} (+{} bytes) is "
+                      "outside the {} byte file or misaligned",
+                      name, e.offset, e.bytes, s.map.size));
     const std::byte* data = s.map.data + e.offset;
     s.sections.push_back({name, type, e.rows, e.cols, data, static_cast<std::size_t>(e.bytes)});
   }
@@ -312,8 +334,9 @@ void check_sections(CharacterCache::State& s, const FileHeader& h) {
   // less loaded thread, largest first; the first bad section in table order is reported.
   std::vector<std::uint32_t> order(h.section_count);
   std::iota(order.begin(), order.end(), 0u);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::uint32_t a, std::uint32_t b) { return table[a].bytes > table[b].bytes; });
+  std::stable_sort(order.begin(), order.end(), [&](std::uint32_t a, std::uint32_t b) {
+    return table[a].bytes > table[b].bytes;
+  });
   std::array<std::vector<std::uint32_t>, 2> share;
   std::array<std::uint64_t, 2> load{0, 0};
   for (const std::uint32_t i : order) {
@@ -348,11 +371,12 @@ void map_file(CharacterCache::State& s) {
   Fd fd{open(s.path.c_str(), O_RDONLY | O_CLOEXEC)};
   if (fd.fd < 0) throw s.fail(fmt::format("cannot open the cache: {}", std::strerror(errno)));
   struct stat st {};
-  if (fstat(fd.fd, &st) != 0) throw s.fail(fmt::format("cannot stat the cache: {}", std::strerror(errno)));
+  if (fstat(fd.fd, &st) != 0)
+    throw s.fail(fmt::format("cannot stat the cache: {}", std::strerror(errno)));
   if (!S_ISREG(st.st_mode)) throw s.fail("the cache is not a regular file");
   if (st.st_size == 0) throw s.fail("truncated cache: the file is empty");
-  void* p = mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ, MAP_PRIVATE | MAP_POPULATE,
-                 fd.fd, 0);
+  void* p = mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ,
+                 MAP_PRIVATE | MAP_POPULATE, fd.fd, 0);
   if (p == MAP_FAILED) throw s.fail(fmt::format("cannot map the cache: {}", std::strerror(errno)));
   s.map.data = static_cast<const std::byte*>(p);
   s.map.size = static_cast<std::size_t>(st.st_size);
@@ -360,7 +384,8 @@ void map_file(CharacterCache::State& s) {
 
 }  // namespace
 
-CharacterCache CharacterCache::open(const std::filesystem::path& path, const CacheOpenOptions& options) {
+CharacterCache CharacterCache::open(const std::filesystem::path& path,
+                                    const CacheOpenOptions& options) {
   auto state = std::make_unique<State>();
   state->path = path;
   map_file(*state);
@@ -371,9 +396,10 @@ CharacterCache CharacterCache::open(const std::filesystem::path& path, const Cac
   if (options.source_mesh) {
     const std::uint64_t now = source_hash(*options.source_mesh, h.params);
     if (now != h.source_hash)
-      throw state->fail(fmt::format("stale cache: {} or the bake parameters changed since the bake "
-                                    "(hash {:016x}, cache has {:016x}); bake it again",
-                                    options.source_mesh->string(), now, h.source_hash));
+      throw state->fail(
+          fmt::format("stale cache: {} or the bake parameters changed since the bake "
+                      "(hash {:016x}, cache has {:016x}); bake it again",
+                      options.source_mesh->string(), now, h.source_hash));
   }
   CharacterCache cache(std::move(state));
   cache.bind_standard_sections();
@@ -408,31 +434,57 @@ void CharacterCache::bind_standard_sections() {
     throw s.fail(fmt::format("cache holds an empty character ({} vertices, {} faces, {} controls)",
                              s.vertices, s.faces, s.transforms));
   for (const std::int32_t f : s.F)
-    if (f < 0 || f >= s.vertices) throw s.fail(fmt::format("section 'mesh.F': vertex index {} out of range", f));
+    if (f < 0 || f >= s.vertices)
+      throw s.fail(fmt::format("section 'mesh.F': vertex index {} out of range", f));
   for (const std::uint16_t i : s.index)
-    if (i >= s.transforms) throw s.fail(fmt::format("section 'skin.index': control {} out of range", i));
+    if (i >= s.transforms)
+      throw s.fail(fmt::format("section 'skin.index': control {} out of range", i));
   for (const std::int32_t t : tri)
-    if (t < 0 || t >= s.faces) throw s.fail(fmt::format("section 'crossed.tri': face {} out of range", t));
+    if (t < 0 || t >= s.faces)
+      throw s.fail(fmt::format("section 'crossed.tri': face {} out of range", t));
   for (std::size_t i = 0; i + 1 < offsets.size(); ++i)
     if (offsets[i] < 0 || offsets[i] > offsets[i + 1])
       throw s.fail("section 'crossed.offsets' is not ascending");
   if (offsets.front() != 0 || static_cast<std::size_t>(offsets.back()) != crossed_controls.size())
     throw s.fail("section 'crossed.offsets' does not span 'crossed.controls'");
   for (const std::int32_t c : crossed_controls)
-    if (c < 0 || c >= s.transforms) throw s.fail(fmt::format("section 'crossed.controls': control {} out of range", c));
+    if (c < 0 || c >= s.transforms)
+      throw s.fail(fmt::format("section 'crossed.controls': control {} out of range", c));
 }
 
-const std::filesystem::path& CharacterCache::path() const { return state_->path; }
-const CacheInfo& CharacterCache::info() const { return state_->info; }
-int CharacterCache::vertex_count() const { return state_->vertices; }
-int CharacterCache::face_count() const { return state_->faces; }
-int CharacterCache::field_count() const { return state_->fields; }
-int CharacterCache::isoline_count() const { return state_->isolines; }
-int CharacterCache::transform_count() const { return state_->transforms; }
-int CharacterCache::crossed_count() const { return state_->crossed; }
-std::span<const float> CharacterCache::rest() const { return state_->rest; }
-std::span<const std::int32_t> CharacterCache::faces() const { return state_->F; }
-std::span<const float> CharacterCache::fields() const { return state_->fields_E; }
+const std::filesystem::path& CharacterCache::path() const {
+  return state_->path;
+}
+const CacheInfo& CharacterCache::info() const {
+  return state_->info;
+}
+int CharacterCache::vertex_count() const {
+  return state_->vertices;
+}
+int CharacterCache::face_count() const {
+  return state_->faces;
+}
+int CharacterCache::field_count() const {
+  return state_->fields;
+}
+int CharacterCache::isoline_count() const {
+  return state_->isolines;
+}
+int CharacterCache::transform_count() const {
+  return state_->transforms;
+}
+int CharacterCache::crossed_count() const {
+  return state_->crossed;
+}
+std::span<const float> CharacterCache::rest() const {
+  return state_->rest;
+}
+std::span<const std::int32_t> CharacterCache::faces() const {
+  return state_->F;
+}
+std::span<const float> CharacterCache::fields() const {
+  return state_->fields_E;
+}
 
 BlendSkin CharacterCache::skin() const {
   const State& s = *state_;
@@ -447,10 +499,13 @@ bool CharacterCache::has_section(std::string_view name) const {
 const SectionView& CharacterCache::section(std::string_view name) const {
   for (const SectionView& v : state_->sections)
     if (v.name == name) return v;
-  throw state_->fail(fmt::format("the cache has no section '{}'; bake it again with this build", name));
+  throw state_->fail(
+      fmt::format("the cache has no section '{}'; bake it again with this build", name));
 }
 
-std::span<const SectionView> CharacterCache::sections() const { return state_->sections; }
+std::span<const SectionView> CharacterCache::sections() const {
+  return state_->sections;
+}
 
 namespace {
 
@@ -458,7 +513,8 @@ template <typename T>
 std::span<const T> typed(const CharacterCache::State& s, const SectionView& v, ElementType want,
                          std::int64_t rows, std::int64_t cols) {
   if (v.type != want)
-    throw s.fail(fmt::format("section '{}' holds {}, expected {}", v.name, type_name(v.type), type_name(want)));
+    throw s.fail(fmt::format("section '{}' holds {}, expected {}", v.name, type_name(v.type),
+                             type_name(want)));
   if ((rows >= 0 && v.rows != rows) || (cols >= 0 && v.cols != cols))
     throw s.fail(fmt::format("section '{}' is {} by {}, expected {} by {}", v.name, v.rows, v.cols,
                              rows >= 0 ? fmt::to_string(rows) : std::string("any"),
@@ -468,10 +524,12 @@ std::span<const T> typed(const CharacterCache::State& s, const SectionView& v, E
 
 }  // namespace
 
-std::span<const double> CharacterCache::section_f64(std::string_view n, std::int64_t r, std::int64_t c) const {
+std::span<const double> CharacterCache::section_f64(std::string_view n, std::int64_t r,
+                                                    std::int64_t c) const {
   return typed<double>(*state_, section(n), ElementType::f64, r, c);
 }
-std::span<const float> CharacterCache::section_f32(std::string_view n, std::int64_t r, std::int64_t c) const {
+std::span<const float> CharacterCache::section_f32(std::string_view n, std::int64_t r,
+                                                   std::int64_t c) const {
   return typed<float>(*state_, section(n), ElementType::f32, r, c);
 }
 std::span<const std::int32_t> CharacterCache::section_i32(std::string_view n, std::int64_t r,

@@ -114,7 +114,8 @@ struct SectionView {
 class CharacterCache {
  public:
   // Maps and validates `path`; throws mimic::Error naming the file and what is wrong.
-  static CharacterCache open(const std::filesystem::path& path, const CacheOpenOptions& options = {});
+  static CharacterCache open(const std::filesystem::path& path,
+                             const CacheOpenOptions& options = {});
 
   CharacterCache(CharacterCache&&) noexcept;
   CharacterCache& operator=(CharacterCache&&) noexcept;
@@ -130,7 +131,7 @@ class CharacterCache {
   int transform_count() const;
   int crossed_count() const;
 
-  std::span<const float> rest() const;         // #V by 3
+  std::span<const float> rest() const;          // #V by 3
   std::span<const std::int32_t> faces() const;  // #F by 3
   std::span<const float> fields() const;        // #V by n_e
   BlendSkin skin() const;                       // X = W R view

@@ -4,9 +4,9 @@
 #include <cmath>
 #include <memory>
 
-#include <Eigen/SparseCholesky>
 #include <Spectra/SymGEigsShiftSolver.h>
 #include <fmt/format.h>
+#include <Eigen/SparseCholesky>
 
 #include "firmware/core/error.hpp"
 #include "firmware/deform/split_ldlt.hpp"
@@ -34,7 +34,8 @@ class ShiftInvertLdlt {
       ldlt_->compute(S);
     }
     if (ldlt_->info() != Eigen::Success)
-      throw Error(fmt::format("eigenfields: cannot factor the shifted Laplacian (shift {:.3g})", sigma));
+      throw Error(
+          fmt::format("eigenfields: cannot factor the shifted Laplacian (shift {:.3g})", sigma));
     split_ = std::make_unique<SplitLdltSolve>(*ldlt_);
   }
   // The solve runs on two threads (split_ldlt.hpp): it is most of the bake's eigensolve.
@@ -112,8 +113,7 @@ Eigenfields eigenfields(const Eigen::SparseMatrix<double>& L, const Eigen::Spars
   // a few above the minimum is fastest (40 took 56 operations and 0.85 s there, 34 took 46 and
   // 0.64 s, 27 took 42 and 0.65 s).
   const int ncv = static_cast<int>(std::min<Eigen::Index>(n, 2 * asked + 8));
-  Spectra::SymGEigsShiftSolver<ShiftInvertLdlt, DiagonalProduct,
-                               Spectra::GEigsMode::ShiftInvert>
+  Spectra::SymGEigsShiftSolver<ShiftInvertLdlt, DiagonalProduct, Spectra::GEigsMode::ShiftInvert>
       solver(op, bop, asked, ncv, sigma);
   // A fixed start vector (Spectra's default is random with a fixed seed; be explicit).
   const Eigen::VectorXd start = Eigen::VectorXd::LinSpaced(n, 1.0, 2.0);

@@ -76,8 +76,8 @@ void relax_from(const Graph& g, std::span<const int> sources, std::vector<double
     const auto [d, v] = queue.top();
     queue.pop();
     if (d > dist[static_cast<std::size_t>(v)] || d > limit) continue;
-    for (int k = g.offset[static_cast<std::size_t>(v)]; k < g.offset[static_cast<std::size_t>(v) + 1];
-         ++k) {
+    for (int k = g.offset[static_cast<std::size_t>(v)];
+         k < g.offset[static_cast<std::size_t>(v) + 1]; ++k) {
       const int u = g.neighbor[static_cast<std::size_t>(k)];
       const double nd = d + g.length[static_cast<std::size_t>(k)];
       if (nd < dist[static_cast<std::size_t>(u)]) {
@@ -159,10 +159,11 @@ namespace {
 std::array<Eigen::RowVector3d, 3> bbox_axes(const TriMesh& mesh) {
   const Eigen::RowVector3d extent = mesh.V.colwise().maxCoeff() - mesh.V.colwise().minCoeff();
   std::array<int, 3> order{0, 1, 2};
-  std::stable_sort(order.begin(), order.end(),
-                   [&](int a, int b) { return extent(a) > extent(b); });
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return extent(a) > extent(b); });
   std::array<Eigen::RowVector3d, 3> axes;
-  for (int k = 0; k < 3; ++k) axes[static_cast<std::size_t>(k)] = Eigen::RowVector3d::Unit(order[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < 3; ++k)
+    axes[static_cast<std::size_t>(k)] =
+        Eigen::RowVector3d::Unit(order[static_cast<std::size_t>(k)]);
   return axes;
 }
 
@@ -233,7 +234,8 @@ Targets scripted_targets(const Targets& rest_targets, const std::vector<Scripted
   const int a = start(s), b = start(s + 1);
   const double u = b > a ? static_cast<double>(f - a) / (b - a) : 1.0;
   const double e = u * u * (3.0 - 2.0 * u);
-  return (1.0 - e) * *keys[static_cast<std::size_t>(s)] + e * *keys[static_cast<std::size_t>(s) + 1];
+  return (1.0 - e) * *keys[static_cast<std::size_t>(s)] +
+         e * *keys[static_cast<std::size_t>(s) + 1];
 }
 
 }  // namespace mimic::deform

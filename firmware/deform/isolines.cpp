@@ -69,7 +69,8 @@ Eigen::VectorXi propagate(const geometry::TriMesh& mesh, const geometry::VertexA
       seeds.push_back(s);
   }
   std::vector<double> best(n, std::numeric_limits<double>::infinity());
-  std::priority_queue<Seed, std::vector<Seed>, std::greater<>> queue(std::greater<>{}, std::move(seeds));
+  std::priority_queue<Seed, std::vector<Seed>, std::greater<>> queue(std::greater<>{},
+                                                                     std::move(seeds));
   while (!queue.empty()) {
     const Seed s = queue.top();
     queue.pop();
@@ -146,9 +147,10 @@ IsolineLoops isoline_loops(const geometry::TriMesh& mesh, const geometry::FaceAd
   return out;
 }
 
-NearestLoops nearest_loops(const geometry::TriMesh& mesh, const geometry::VertexAdjacency& adjacency,
-                           const Eigen::VectorXd& h, const Eigen::VectorXd& isovalues,
-                           const Eigen::VectorXi& band, const IsolineLoops& loops) {
+NearestLoops nearest_loops(const geometry::TriMesh& mesh,
+                           const geometry::VertexAdjacency& adjacency, const Eigen::VectorXd& h,
+                           const Eigen::VectorXd& isovalues, const Eigen::VectorXi& band,
+                           const IsolineLoops& loops) {
   // Labels encode (isovalue, loop) as an offset into a running numbering per isovalue.
   const int n_iso = static_cast<int>(isovalues.size());
   std::vector<int> first(n_iso + 1, 0);
@@ -178,7 +180,8 @@ NearestLoops nearest_loops(const geometry::TriMesh& mesh, const geometry::Vertex
     for (Eigen::Index v = 0; v < labels->size(); ++v) {
       int& l = (*labels)(v);
       if (l < 0) continue;
-      const int j = static_cast<int>(std::upper_bound(first.begin(), first.end(), l) - first.begin()) - 1;
+      const int j =
+          static_cast<int>(std::upper_bound(first.begin(), first.end(), l) - first.begin()) - 1;
       l -= first[j];
     }
   return out;

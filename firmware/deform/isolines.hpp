@@ -38,8 +38,9 @@ struct NearestLoops {
   Eigen::VectorXi lower;  // #V
   Eigen::VectorXi upper;  // #V
 };
-NearestLoops nearest_loops(const geometry::TriMesh& mesh, const geometry::VertexAdjacency& adjacency,
-                           const Eigen::VectorXd& h, const Eigen::VectorXd& isovalues,
-                           const Eigen::VectorXi& band, const IsolineLoops& loops);
+NearestLoops nearest_loops(const geometry::TriMesh& mesh,
+                           const geometry::VertexAdjacency& adjacency, const Eigen::VectorXd& h,
+                           const Eigen::VectorXd& isovalues, const Eigen::VectorXi& band,
+                           const IsolineLoops& loops);
 
 }  // namespace mimic::deform

@@ -13,7 +13,9 @@ namespace mimic::deform {
 using geometry::TriMesh;
 using geometry::Vertices;
 
-ArapSpokes arap_spokes(const TriMesh& rest) { return arap_spokes(geometry::cotangent_matrix(rest)); }
+ArapSpokes arap_spokes(const TriMesh& rest) {
+  return arap_spokes(geometry::cotangent_matrix(rest));
+}
 
 ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& L) {
   const auto nv = static_cast<int>(L.rows());
@@ -116,8 +118,9 @@ Eigen::Matrix<double, Eigen::Dynamic, 3> handle_centroids(const Vertices& X,
     Eigen::RowVector3d sum = Eigen::RowVector3d::Zero();
     for (const int v : handles[h].vertices) {
       if (v < 0 || v >= X.rows()) {
-        throw error_at("handle " + std::to_string(h),
-                       "vertex " + std::to_string(v) + " outside 0.." + std::to_string(X.rows() - 1));
+        throw error_at(
+            "handle " + std::to_string(h),
+            "vertex " + std::to_string(v) + " outside 0.." + std::to_string(X.rows() - 1));
       }
       sum += X.row(v);
     }
@@ -154,8 +157,8 @@ double folded_fraction(const TriMesh& rest, const ArapSpokes& spokes, const Vert
   long folded = 0;
   for (int f = 0; f < rest.face_count(); ++f) {
     const int a = rest.F(f, 0), b = rest.F(f, 1), c = rest.F(f, 2);
-    const Eigen::Matrix3d R = fit_rotation(A.block<3, 3>(3 * a, 0) + A.block<3, 3>(3 * b, 0) +
-                                           A.block<3, 3>(3 * c, 0));
+    const Eigen::Matrix3d R =
+        fit_rotation(A.block<3, 3>(3 * a, 0) + A.block<3, 3>(3 * b, 0) + A.block<3, 3>(3 * c, 0));
     const Eigen::Vector3d n0 = (rest.V.row(b) - rest.V.row(a))
                                    .transpose()
                                    .cross((rest.V.row(c) - rest.V.row(a)).transpose());

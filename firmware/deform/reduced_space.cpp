@@ -41,7 +41,8 @@ Eigen::VectorXd global_weights(const geometry::TriMesh& mesh, const Eigen::Spars
   const Eigen::MatrixXd xi = E.transpose() * (M * mesh.V);  // n_e by 3
   Eigen::VectorXd w = xi.rowwise().norm();
   const double sum = w.sum();
-  if (!(sum > 0.0)) throw Error("reduced space: the fields do not reproduce the shape (zero weights)");
+  if (!(sum > 0.0))
+    throw Error("reduced space: the fields do not reproduce the shape (zero weights)");
   return w / sum;
 }
 
@@ -83,7 +84,8 @@ void crossed_triangles(const std::vector<FieldIsolines>& fields,
     space.crossed_controls.push_back(pairs[p].second);
   }
   if (!pairs.empty()) space.crossed_offsets.push_back(static_cast<std::int32_t>(pairs.size()));
-  space.crossed = Eigen::Map<const Eigen::VectorXi>(tris.data(), static_cast<Eigen::Index>(tris.size()));
+  space.crossed =
+      Eigen::Map<const Eigen::VectorXi>(tris.data(), static_cast<Eigen::Index>(tris.size()));
 }
 
 // The local level (Au et al. 2007): the controls below and above the vertex, weights (1-s, s).
@@ -116,7 +118,8 @@ void fill_skin(const Eigen::MatrixXd& E, const std::vector<FieldIsolines>& field
       } else if (lower >= 0) {
         upper = lower;
       } else {
-        throw Error(fmt::format("reduced space: vertex {} is reached by no isoline of field {}", v, i));
+        throw Error(
+            fmt::format("reduced space: vertex {} is reached by no isoline of field {}", v, i));
       }
       space.skin_index(v, 2 * i) = static_cast<std::uint16_t>(lower);
       space.skin_index(v, 2 * i + 1) = static_cast<std::uint16_t>(upper);
@@ -163,9 +166,10 @@ ReducedSpace reduced_space_from_fields(const geometry::TriMesh& mesh,
   for (int i = 0; i < n_e; ++i) space.isovalues.row(i) = per_field[i].isovalues.transpose();
   const auto first = number_controls(per_field, options.controls, space.controls);
   if (space.controls.size() > std::numeric_limits<std::uint16_t>::max())
-    throw Error(fmt::format("reduced space: {} controls exceed the skin's 16-bit indices; use "
-                            "fewer fields or isolines",
-                            space.controls.size()));
+    throw Error(
+        fmt::format("reduced space: {} controls exceed the skin's 16-bit indices; use "
+                    "fewer fields or isolines",
+                    space.controls.size()));
   crossed_triangles(per_field, first, options.controls, space);
   fill_skin(space.E, per_field, first, options.controls, space);
   return space;

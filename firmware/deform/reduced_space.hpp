@@ -94,7 +94,8 @@ ReducedSpace reduced_space_from_fields(const geometry::TriMesh& mesh,
                                        const ReducedSpaceOptions& options, int threads = 2);
 
 // The sparse interpolation matrix of X = W R, with the rest positions folded in:
-//   W  #V by 4T, W(v, 4t + a) = sum over slots k of v with index t of weight(v,k) * [x_v y_v z_v 1]_a
+//   W  #V by 4T, W(v, 4t + a) = sum over slots k of v with index t of weight(v,k) * [x_v y_v z_v
+//   1]_a
 // so for each output coordinate c, X_c = W R_c with R_c the T by 4 stack (flattened row-major)
 // of row c of every control's 3x4 [A | t]. Identity transforms give back V.
 //   mesh   the rest mesh the space was built on (V #V by 3)

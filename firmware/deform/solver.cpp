@@ -46,15 +46,15 @@ class ReducedSolver final : public Solver {
     }
     if (options_.iterations == 0) options_.iterations = default_iterations(name_);
     if (options_.iterations < 1) {
-      throw error_at("solver iterations", "expected >= 1, got " +
-                                              std::to_string(options_.iterations));
+      throw error_at("solver iterations",
+                     "expected >= 1, got " + std::to_string(options_.iterations));
     }
     const Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>> rest(
         skin_.rest.data(), skin_.vertex_count, 3);
     const double diagonal =
         (rest.colwise().maxCoeff() - rest.colwise().minCoeff()).cast<double>().norm();
-    handle_scale_ = options_.handle_weight * options_.handle_weight /
-                    std::max(diagonal * diagonal, 1e-300);
+    handle_scale_ =
+        options_.handle_weight * options_.handle_weight / std::max(diagonal * diagonal, 1e-300);
   }
 
   void set_handles(std::span<const Handle> handles) override {
@@ -95,9 +95,8 @@ class ReducedSolver final : public Solver {
              std::span<float> transforms) override {
     if (handle_count_ < 0) throw error_at("solver " + name_, "solve() before set_handles()");
     if (targets.rows() != handle_count_) {
-      throw error_at("solver " + name_, "got " + std::to_string(targets.rows()) +
-                                            " targets for " + std::to_string(handle_count_) +
-                                            " handles");
+      throw error_at("solver " + name_, "got " + std::to_string(targets.rows()) + " targets for " +
+                                            std::to_string(handle_count_) + " handles");
     }
     if (transforms.size() != static_cast<std::size_t>(transforms_) * kTransformFloats) {
       throw error_at("solver " + name_, "transforms has " + std::to_string(transforms.size()) +
@@ -116,8 +115,7 @@ class ReducedSolver final : public Solver {
     for (int t = 0; t < transforms_; ++t) {
       for (int c = 0; c < 3; ++c) {
         for (int a = 0; a < 4; ++a) {
-          transforms[static_cast<std::size_t>(t * kTransformFloats + c * 4 + a)] =
-              R_(4 * t + a, c);
+          transforms[static_cast<std::size_t>(t * kTransformFloats + c * 4 + a)] = R_(4 * t + a, c);
         }
       }
     }
@@ -141,22 +139,24 @@ class ReducedSolver final : public Solver {
 
   // U = (Phi W)^T: column h averages the W rows of handle h's vertices (from the skin).
   Eigen::MatrixXd handle_rows(std::span<const Handle> handles) const {
-    Eigen::MatrixXd U = Eigen::MatrixXd::Zero(A0_.rows(), static_cast<Eigen::Index>(handles.size()));
+    Eigen::MatrixXd U =
+        Eigen::MatrixXd::Zero(A0_.rows(), static_cast<Eigen::Index>(handles.size()));
     for (std::size_t h = 0; h < handles.size(); ++h) {
       const std::vector<int>& vs = handles[h].vertices;
       if (vs.empty()) throw error_at("handle " + std::to_string(h), "has no vertices");
       const double share = 1.0 / static_cast<double>(vs.size());
       for (const int v : vs) {
         if (v < 0 || v >= skin_.vertex_count) {
-          throw error_at("handle " + std::to_string(h),
-                         "vertex " + std::to_string(v) + " outside 0.." +
-                             std::to_string(skin_.vertex_count - 1));
+          throw error_at("handle " + std::to_string(h), "vertex " + std::to_string(v) +
+                                                            " outside 0.." +
+                                                            std::to_string(skin_.vertex_count - 1));
         }
         const auto p = static_cast<std::size_t>(v);
         const Eigen::Vector4d x(skin_.rest[3 * p], skin_.rest[3 * p + 1], skin_.rest[3 * p + 2],
                                 1.0);
         for (int k = 0; k < skin_.slots; ++k) {
-          const std::size_t slot = p * static_cast<std::size_t>(skin_.slots) + static_cast<std::size_t>(k);
+          const std::size_t slot =
+              p * static_cast<std::size_t>(skin_.slots) + static_cast<std::size_t>(k);
           const int t = skin_.index[slot];
           U.block<4, 1>(4 * t, static_cast<Eigen::Index>(h)) += share * skin_.weight[slot] * x;
         }
@@ -186,8 +186,8 @@ class ReducedSolver final : public Solver {
   using RowMatrixXf = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
   RowMatrixXf M1_, P_;  // 4T by 3k, 3k by 3k
   Eigen::MatrixXf M2_;  // 4T by m
-  Eigen::MatrixXd Q_;            // 3k by m (targets stay double until the offset is formed)
-  MatrixX3f m0_;                 // 4T by 3
+  Eigen::MatrixXd Q_;   // 3k by m (targets stay double until the offset is formed)
+  MatrixX3f m0_;        // 4T by 3
   Eigen::Matrix<double, Eigen::Dynamic, 3> p0_;
   MatrixX3f r_, S_, R_;
   std::vector<Eigen::Quaterniond> rotations_;
@@ -195,7 +195,9 @@ class ReducedSolver final : public Solver {
 
 }  // namespace
 
-int default_iterations(std::string_view solver) { return solver == "arap" ? 16 : 8; }
+int default_iterations(std::string_view solver) {
+  return solver == "arap" ? 16 : 8;
+}
 
 std::unique_ptr<Solver> make_solver(std::string_view name, const CharacterCache& cache,
                                     const SolverOptions& options) {

@@ -24,7 +24,7 @@ struct Handle {
 int default_iterations(std::string_view solver);
 
 struct SolverOptions {
-  int iterations = 0;          // local/global iterations a frame (Eq. 9); 0: default_iterations
+  int iterations = 0;  // local/global iterations a frame (Eq. 9); 0: default_iterations
   // w in E(R)/E0 + w^2 |Phi W R - C|^2 / d^2 (E0 the rest-normalized energy, d the bbox
   // diagonal): large, so the handles are nearly hard constraints (residual well under 0.5 % of d).
   double handle_weight = 30.0;

@@ -126,8 +126,7 @@ Stencil stencil_from(const ArapSpokes& spokes, int nv) {
 // One sparse row in the control space: (control, 4-vector) pairs, accumulated in a dense scratch.
 class ControlRow {
  public:
-  explicit ControlRow(int transforms)
-      : slot_(static_cast<std::size_t>(transforms), -1) {}
+  explicit ControlRow(int transforms) : slot_(static_cast<std::size_t>(transforms), -1) {}
   void clear() {
     for (const int t : ctrl_) slot_[static_cast<std::size_t>(t)] = -1;
     ctrl_.clear();
@@ -146,8 +145,8 @@ class ControlRow {
   // Adds row v of W times `scale`.
   void add_blend_row(const BlendRows& W, int v, double scale) {
     const Eigen::Vector4d x = W.xh.row(v).transpose();
-    for (int q = W.offset[static_cast<std::size_t>(v)]; q < W.offset[static_cast<std::size_t>(v) + 1];
-         ++q) {
+    for (int q = W.offset[static_cast<std::size_t>(v)];
+         q < W.offset[static_cast<std::size_t>(v) + 1]; ++q) {
       add(W.ctrl[static_cast<std::size_t>(q)], (scale * W.coef[static_cast<std::size_t>(q)]) * x);
     }
   }
@@ -207,7 +206,9 @@ inline Lanes4d load4(const double* p) {
   std::memcpy(&v, p, sizeof v);
   return v;
 }
-inline void store4(double* p, Lanes4d v) { std::memcpy(p, &v, sizeof v); }
+inline void store4(double* p, Lanes4d v) {
+  std::memcpy(p, &v, sizeof v);
+}
 
 // A += u y^T on the blocks (t, s) of two control rows with t <= s: the upper block triangle of a
 // sum known to be symmetric (mirror_upper completes it), half the work of the full product.
@@ -282,9 +283,10 @@ SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space,
     for (int o = begin; o < end; ++o) {
       const int v = order[static_cast<std::size_t>(o)];
       lw.clear();
-      for (int q = S.offset[static_cast<std::size_t>(v)]; q < S.offset[static_cast<std::size_t>(v) + 1];
-           ++q) {
-        lw.add_blend_row(W, S.nb[static_cast<std::size_t>(q)], S.weight[static_cast<std::size_t>(q)]);
+      for (int q = S.offset[static_cast<std::size_t>(v)];
+           q < S.offset[static_cast<std::size_t>(v) + 1]; ++q) {
+        lw.add_blend_row(W, S.nb[static_cast<std::size_t>(q)],
+                         S.weight[static_cast<std::size_t>(q)]);
       }
       add_outer_upper(A, lw, lw);
       d.clear();
@@ -342,7 +344,8 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
 }
 
 SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
-                            const Eigen::SparseMatrix<double>& L, const SolverDataOptions& options) {
+                            const Eigen::SparseMatrix<double>& L,
+                            const SolverDataOptions& options) {
   return arap_solver_data(mesh, space, L, arap_rotation_clusters(mesh, options.arap_clusters));
 }
 
@@ -385,9 +388,10 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
       wi.clear();
       wi.add_blend_row(W, i, 1.0);
       lw.clear();
-      for (int q = S.offset[static_cast<std::size_t>(i)]; q < S.offset[static_cast<std::size_t>(i) + 1];
-           ++q) {
-        lw.add_blend_row(W, S.nb[static_cast<std::size_t>(q)], S.weight[static_cast<std::size_t>(q)]);
+      for (int q = S.offset[static_cast<std::size_t>(i)];
+           q < S.offset[static_cast<std::size_t>(i) + 1]; ++q) {
+        lw.add_blend_row(W, S.nb[static_cast<std::size_t>(q)],
+                         S.weight[static_cast<std::size_t>(q)]);
       }
       add_outer_upper(A, wi, lw);
       b.clear();

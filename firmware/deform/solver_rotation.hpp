@@ -26,11 +26,10 @@ inline Eigen::Matrix3d fit_rotation(const Eigen::Matrix3d& A) {
 inline void refine_rotation(const Eigen::Matrix3d& A, Eigen::Quaterniond& q, int iterations) {
   for (int it = 0; it < iterations; ++it) {
     const Eigen::Matrix3d R = q.toRotationMatrix();
-    const Eigen::Vector3d omega = R.col(0).cross(A.col(0)) + R.col(1).cross(A.col(1)) +
-                                  R.col(2).cross(A.col(2));
+    const Eigen::Vector3d omega =
+        R.col(0).cross(A.col(0)) + R.col(1).cross(A.col(1)) + R.col(2).cross(A.col(2));
     const double denom =
-        std::abs(R.col(0).dot(A.col(0)) + R.col(1).dot(A.col(1)) + R.col(2).dot(A.col(2))) +
-        1e-12;
+        std::abs(R.col(0).dot(A.col(0)) + R.col(1).dot(A.col(1)) + R.col(2).dot(A.col(2))) + 1e-12;
     const Eigen::Vector3d step = omega / denom;
     if (step.squaredNorm() < 1e-20) break;
     // The turn by `step` as the unnormalized quaternion (1, step / 2): the exact exp map's first

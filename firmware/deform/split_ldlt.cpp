@@ -38,7 +38,7 @@ SplitLdltSolve::SplitLdltSolve(const Ldlt& ldlt) : ldlt_(ldlt) {
   }
   subtree = work;
   std::vector<std::vector<int>> children(n);
-  std::vector<int> open;  // roots of the subtrees not yet given to a group or cut
+  std::vector<int> open;          // roots of the subtrees not yet given to a group or cut
   for (int j = 0; j < n_; ++j) {  // parent > j: children are summed before their parent is read
     const int p = parent[static_cast<std::size_t>(j)];
     if (p >= 0) {
@@ -55,7 +55,8 @@ SplitLdltSolve::SplitLdltSolve(const Ldlt& ldlt) : ldlt_(ldlt) {
   double best_span = total + 1.0;
   std::vector<int> best_open;
   auto by_work = [&](int a, int b) {
-    const double wa = subtree[static_cast<std::size_t>(a)], wb = subtree[static_cast<std::size_t>(b)];
+    const double wa = subtree[static_cast<std::size_t>(a)],
+                 wb = subtree[static_cast<std::size_t>(b)];
     return wa != wb ? wa > wb : a < b;
   };
   // Bounded planning: a chain at the top of the tree (a separator) takes a step per column, and a
@@ -63,7 +64,8 @@ SplitLdltSolve::SplitLdltSolve(const Ldlt& ldlt) : ldlt_(ldlt) {
   for (int step = 0;; ++step) {
     std::sort(open.begin(), open.end(), by_work);
     double bins[2] = {0.0, 0.0};
-    for (const int r : open) bins[bins[1] < bins[0] ? 1 : 0] += subtree[static_cast<std::size_t>(r)];
+    for (const int r : open)
+      bins[bins[1] < bins[0] ? 1 : 0] += subtree[static_cast<std::size_t>(r)];
     const double span = serial_work + std::max(bins[0], bins[1]);
     if (span < best_span) {
       best_span = span;

@@ -5,10 +5,10 @@
 #include <string>
 #include <vector>
 
-#include <assimp/Importer.hpp>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <fmt/format.h>
+#include <assimp/Importer.hpp>
 
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
@@ -27,8 +27,8 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
     const int base = static_cast<int>(V.size() / 3);
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = transform * mesh.mVertices[v];
-      V.insert(V.end(), {static_cast<double>(p.x), static_cast<double>(p.y),
-                         static_cast<double>(p.z)});
+      V.insert(V.end(),
+               {static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
     }
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
@@ -36,7 +36,8 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
       for (int k = 0; k < 3; ++k) F.push_back(base + static_cast<int>(face.mIndices[k]));
     }
   }
-  for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], transform, V, F);
+  for (unsigned c = 0; c < node.mNumChildren; ++c)
+    collect(scene, *node.mChildren[c], transform, V, F);
 }
 
 }  // namespace
@@ -48,7 +49,8 @@ ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptio
     throw error_at(where, "cannot read the mesh: no such file");
   ImportResult result;
   std::string ext = path.extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   if (ext == ".off") {
     // Our own indexed reader (file:line diagnostics): assimp's OFF loader un-indexes every face,
     // which then costs a weld of 3 #F vertices (most of a 100k-vertex bake's import).
@@ -65,7 +67,8 @@ ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptio
     std::vector<int> F;
     collect(*scene, *scene->mRootNode, aiMatrix4x4(), V, F);
     if (F.empty()) throw error_at(where, "the file holds no triangles");
-    result.mesh.V = Eigen::Map<const Vertices>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);
+    result.mesh.V =
+        Eigen::Map<const Vertices>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);
     result.mesh.F = Eigen::Map<const Faces>(F.data(), static_cast<Eigen::Index>(F.size() / 3), 3);
   }
   result.clean = clean_mesh(result.mesh);

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <vector>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include "firmware/core/error.hpp"
 #include "firmware/geometry/adjacency.hpp"
@@ -22,7 +22,8 @@ void check_indices(const TriMesh& mesh, const std::string& where) {
         throw error_at(where, fmt::format("face {} uses vertex {}, expected 0..{}", f, v, n - 1));
       used[v] = 1;
     }
-    if (mesh.F(f, 0) == mesh.F(f, 1) || mesh.F(f, 1) == mesh.F(f, 2) || mesh.F(f, 0) == mesh.F(f, 2))
+    if (mesh.F(f, 0) == mesh.F(f, 1) || mesh.F(f, 1) == mesh.F(f, 2) ||
+        mesh.F(f, 0) == mesh.F(f, 2))
       throw error_at(where, fmt::format("face {} repeats a vertex ({} {} {})", f, mesh.F(f, 0),
                                         mesh.F(f, 1), mesh.F(f, 2)));
   }
@@ -64,9 +65,10 @@ void check_components(const TriMesh& mesh, const std::string& where) {
 
 void check_mesh(const TriMesh& mesh, const std::string& where, const MeshCheckOptions& options) {
   if (mesh.vertex_count() < 4 || mesh.face_count() < 4)
-    throw error_at(where, fmt::format("the mesh has {} vertices and {} faces, expected a surface of "
-                                      "at least 4 of each",
-                                      mesh.vertex_count(), mesh.face_count()));
+    throw error_at(where,
+                   fmt::format("the mesh has {} vertices and {} faces, expected a surface of "
+                               "at least 4 of each",
+                               mesh.vertex_count(), mesh.face_count()));
   check_indices(mesh, where);
   check_areas(mesh, where, options.min_relative_area);
   try {

@@ -17,6 +17,7 @@ struct MeshCheckOptions {
 // of range, a face repeating a vertex or of zero area (naming the face), an edge shared by more
 // than two faces (naming the edge), more than one connected component (giving their sizes), or a
 // vertex used by no face.
-void check_mesh(const TriMesh& mesh, const std::string& where, const MeshCheckOptions& options = {});
+void check_mesh(const TriMesh& mesh, const std::string& where,
+                const MeshCheckOptions& options = {});
 
 }  // namespace mimic::geometry

@@ -30,7 +30,8 @@ class Tokens {
     long long v = 0;
     const auto [p, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
     if (ec != std::errc() || p != t.data() + t.size() || v < lo || v > hi)
-      throw error_at(at(), fmt::format("'{}' is not {} (an integer in {}..{})", t, expected, lo, hi));
+      throw error_at(at(),
+                     fmt::format("'{}' is not {} (an integer in {}..{})", t, expected, lo, hi));
     return v;
   }
   double real(const char* expected) {
@@ -79,7 +80,8 @@ void write_off(const std::filesystem::path& path, const TriMesh& mesh) {
   for (int v = 0; v < mesh.vertex_count(); ++v)
     fmt::format_to(std::back_inserter(out), "{} {} {}\n", mesh.V(v, 0), mesh.V(v, 1), mesh.V(v, 2));
   for (int f = 0; f < mesh.face_count(); ++f)
-    fmt::format_to(std::back_inserter(out), "3 {} {} {}\n", mesh.F(f, 0), mesh.F(f, 1), mesh.F(f, 2));
+    fmt::format_to(std::back_inserter(out), "3 {} {} {}\n", mesh.F(f, 0), mesh.F(f, 1),
+                   mesh.F(f, 2));
   write_file_atomic(path, std::string_view(out.data(), out.size()));
 }
 
@@ -107,7 +109,8 @@ TriMesh read_off(const std::filesystem::path& path) {
     poly.resize(static_cast<std::size_t>(n));
     for (auto& i : poly) i = static_cast<int>(in.integer("a vertex index", 0, nv - 1));
     in.skip_line();  // optional colour values follow the indices on the polygon's line
-    for (long long k = 1; k + 1 < n; ++k) faces.insert(faces.end(), {poly[0], poly[k], poly[k + 1]});
+    for (long long k = 1; k + 1 < n; ++k)
+      faces.insert(faces.end(), {poly[0], poly[k], poly[k + 1]});
   }
   mesh.F = Eigen::Map<const Faces>(faces.data(), static_cast<Eigen::Index>(faces.size() / 3), 3);
   return mesh;

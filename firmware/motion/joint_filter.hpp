@@ -47,9 +47,9 @@ struct JointTrack {
   DoubleExponential smoother;
   Eigen::Vector3d output = Eigen::Vector3d::Zero();  // the last filtered position
   Eigen::Vector3d held = Eigen::Vector3d::Zero();    // where the joint was when lost
-  bool valid = false;   // output holds a position (the joint was seen at least once)
-  bool lost = false;    // currently not tracked (output = held)
-  double easing = -1;   // seconds since reacquisition while easing from `held`, else < 0
+  bool valid = false;  // output holds a position (the joint was seen at least once)
+  bool lost = false;   // currently not tracked (output = held)
+  double easing = -1;  // seconds since reacquisition while easing from `held`, else < 0
 };
 
 struct SkeletonFilter {
@@ -66,7 +66,6 @@ void reset(SkeletonFilter& filter);
 // difference to the last call drives the ease-back). A skeleton with tracked = false leaves the
 // filter untouched. out: 20 by 3 filtered positions; joints never seen are 0 and invalid in
 // filter.joints[j].valid.
-void filter_skeleton(SkeletonFilter& filter, const Skeleton& raw, double time,
-                     JointPositions& out);
+void filter_skeleton(SkeletonFilter& filter, const Skeleton& raw, double time, JointPositions& out);
 
 }  // namespace mimic::motion

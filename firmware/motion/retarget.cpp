@@ -42,8 +42,8 @@ RetargetSetup retarget_precompute(const config::Character& character, const conf
                                   const Eigen::RowVector3d& rest_max) {
   if (rest_centroids.rows() != static_cast<Eigen::Index>(character.handles.size()))
     throw error_at(character.file.string(),
-                   fmt::format("retarget: {} rest centroids for {} handles",
-                               rest_centroids.rows(), character.handles.size()));
+                   fmt::format("retarget: {} rest centroids for {} handles", rest_centroids.rows(),
+                               character.handles.size()));
   RetargetSetup s;
   s.camera_to_view = Eigen::Vector3d(preset.mirror ? 1.0 : -1.0, 1.0, -1.0).asDiagonal();
   s.view_extent = view_extent(character.display.rotation, rest_min, rest_max);
@@ -62,7 +62,8 @@ RetargetSetup retarget_precompute(const config::Character& character, const conf
     const config::Mapping* map = nullptr;
     for (const auto& m : preset.mappings)
       if (m.handle == character.handles[h].name) map = &m;
-    const bool anchor = character.handles[h].anchor || preset.anchors_handle(character.handles[h].name);
+    const bool anchor =
+        character.handles[h].anchor || preset.anchors_handle(character.handles[h].name);
     if (!map && !anchor) continue;  // free: not part of the solver's handle set
     s.handles.push_back(static_cast<int>(h));
     s.anchor.push_back(anchor || !map);
@@ -99,17 +100,16 @@ RetargetState make_retarget_state(const RetargetSetup& setup) {
 std::optional<double> visitor_height_mm(const JointPositions& p, const SkeletonFilter& filter) {
   auto ok = [&](Joint j) { return filter.joints[static_cast<std::size_t>(index(j))].valid; };
   auto bone = [&](Joint a, Joint b) { return (p.row(index(a)) - p.row(index(b))).norm(); };
-  for (Joint j : {Joint::Head, Joint::ShoulderCenter, Joint::Spine, Joint::HipCenter,
-                  Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft, Joint::HipRight,
-                  Joint::KneeRight, Joint::AnkleRight})
+  for (Joint j :
+       {Joint::Head, Joint::ShoulderCenter, Joint::Spine, Joint::HipCenter, Joint::HipLeft,
+        Joint::KneeLeft, Joint::AnkleLeft, Joint::HipRight, Joint::KneeRight, Joint::AnkleRight})
     if (!ok(j)) return std::nullopt;
   const double spine = bone(Joint::Head, Joint::ShoulderCenter) +
                        bone(Joint::ShoulderCenter, Joint::Spine) +
                        bone(Joint::Spine, Joint::HipCenter);
-  const double leg = 0.5 * (bone(Joint::HipLeft, Joint::KneeLeft) +
-                            bone(Joint::KneeLeft, Joint::AnkleLeft) +
-                            bone(Joint::HipRight, Joint::KneeRight) +
-                            bone(Joint::KneeRight, Joint::AnkleRight));
+  const double leg =
+      0.5 * (bone(Joint::HipLeft, Joint::KneeLeft) + bone(Joint::KneeLeft, Joint::AnkleLeft) +
+             bone(Joint::HipRight, Joint::KneeRight) + bone(Joint::KneeRight, Joint::AnkleRight));
   return spine + leg + 150.0;
 }
 

@@ -43,8 +43,8 @@ struct RetargetSetup {
   // of the character or the preset (character.handles indices). Handles neither mapped nor
   // anchored are left free: the solver does not constrain them.
   std::vector<int> handles;
-  std::vector<bool> anchor;                // per solver handle
-  Targets rest;                            // m by 3 rest centroids
+  std::vector<bool> anchor;  // per solver handle
+  Targets rest;              // m by 3 rest centroids
   // Row i of M (Eq. 7) as (joint, weight) pairs, joints already mirrored when the preset is.
   std::vector<std::vector<std::pair<int, double>>> rows;
   std::vector<Eigen::Vector3d> mask_scale;  // per handle: mask .* scale (camera axes)
@@ -63,13 +63,13 @@ RetargetSetup retarget_precompute(const config::Character& character, const conf
                                   const Eigen::RowVector3d& rest_max);
 
 struct RetargetState {
-  Targets offset;    // m by 3 accumulated H (model units), unclamped
-  Targets targets;   // m by 3 the clamped targets of the last step
+  Targets offset;   // m by 3 accumulated H (model units), unclamped
+  Targets targets;  // m by 3 the clamped targets of the last step
   Eigen::Matrix<double, kJointCount, 3, Eigen::RowMajor> previous;  // relative positions, t-1
   bool have_previous = false;
-  bool user = false;            // a user is being followed
-  double lost_for = 0;          // seconds since the user was lost
-  Targets offset_at_loss;       // where the ease to rest starts
+  bool user = false;             // a user is being followed
+  double lost_for = 0;           // seconds since the user was lost
+  Targets offset_at_loss;        // where the ease to rest starts
   double visitor_height = 1700;  // u (mm): estimated from the skeleton's bone lengths
   int height_samples = 0;
 };
@@ -79,8 +79,7 @@ RetargetState make_retarget_state(const RetargetSetup& setup);
 // The visitor's height (mm) from bone lengths, which do not change when they crouch or reach:
 // Head..HipCenter along the spine, plus the mean leg (Hip..Ankle), plus 150 mm for the crown,
 // the pelvis and the foot. nullopt when those joints are not all valid.
-std::optional<double> visitor_height_mm(const JointPositions& joints,
-                                        const SkeletonFilter& filter);
+std::optional<double> visitor_height_mm(const JointPositions& joints, const SkeletonFilter& filter);
 
 // One frame: filter.joints says which joints are valid, `joints` is the filter's output, `user`
 // whether a skeleton is tracked at all, dt the seconds since the last step. Writes state.targets.

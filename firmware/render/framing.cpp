@@ -11,7 +11,9 @@
 namespace mimic::render {
 namespace {
 
-float radians(float degrees) { return degrees * std::numbers::pi_v<float> / 180.0f; }
+float radians(float degrees) {
+  return degrees * std::numbers::pi_v<float> / 180.0f;
+}
 
 }  // namespace
 
@@ -20,8 +22,7 @@ Eigen::Matrix3f orientation_from(const Eigen::Vector3f& up, const Eigen::Vector3
     throw error_at("look", "up and front must be non-zero directions");
   const Eigen::Vector3f y = up.normalized();
   Eigen::Vector3f z = front - front.dot(y) * y;
-  if (z.norm() < 1e-3f * front.norm())
-    throw error_at("look", "front must not be parallel to up");
+  if (z.norm() < 1e-3f * front.norm()) throw error_at("look", "front must not be parallel to up");
   z.normalize();
   const Eigen::Vector3f x = y.cross(z);
   Eigen::Matrix3f rotation;
@@ -62,7 +63,8 @@ Eigen::Matrix4f look_at(const Eigen::Vector3f& eye, const Eigen::Vector3f& targe
 
 Eigen::Matrix4f upright_model(std::span<const float> rest, const Eigen::Matrix3f& rotation) {
   if (rest.size() < 3) throw error_at("framing", "the mesh has no vertices");
-  const float orthogonality = (rotation * rotation.transpose() - Eigen::Matrix3f::Identity()).norm();
+  const float orthogonality =
+      (rotation * rotation.transpose() - Eigen::Matrix3f::Identity()).norm();
   if (!(orthogonality < 1e-3f) || !(rotation.determinant() > 0.0f))
     throw error_at("framing", "the display orientation is not a rotation (orthonormal, det +1)");
   Eigen::Vector3f lo = Eigen::Vector3f::Constant(INFINITY), hi = -lo;
@@ -119,9 +121,9 @@ Framing frame_character(std::span<const float> rest, const Eigen::Matrix3f& orie
   framing.eye = target + distance * back;
   framing.view = look_at(framing.eye, target);
   const float radius = (box_hi - box_lo).norm();
-  framing.projection = perspective(radians(options.fov_y_degrees), aspect,
-                                   std::max(distance - 2.0f * radius, distance * 0.05f),
-                                   distance + 4.0f * radius);
+  framing.projection =
+      perspective(radians(options.fov_y_degrees), aspect,
+                  std::max(distance - 2.0f * radius, distance * 0.05f), distance + 4.0f * radius);
   return framing;
 }
 

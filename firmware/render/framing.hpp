@@ -16,14 +16,14 @@ struct Framing {
   Eigen::Matrix4f model = Eigen::Matrix4f::Identity();       // model -> world
   Eigen::Matrix4f view = Eigen::Matrix4f::Identity();        // world -> camera
   Eigen::Matrix4f projection = Eigen::Matrix4f::Identity();  // camera -> clip (perspective)
-  Eigen::Vector3f eye = Eigen::Vector3f::Zero();              // camera position, world
-  Eigen::Vector3f extent = Eigen::Vector3f::Zero();  // world box half sizes (x, height, z)
+  Eigen::Vector3f eye = Eigen::Vector3f::Zero();             // camera position, world
+  Eigen::Vector3f extent = Eigen::Vector3f::Zero();          // world box half sizes (x, height, z)
 };
 
 struct FramingOptions {
-  float fov_y_degrees = 28.0f;   // a long lens: little perspective distortion, like an exhibit
+  float fov_y_degrees = 28.0f;     // a long lens: little perspective distortion, like an exhibit
   float elevation_degrees = 9.0f;  // looking slightly down, so the floor and shadow show
-  float room = 0.10f;   // the box grows by this fraction of its height each side: limbs move
+  float room = 0.10f;    // the box grows by this fraction of its height each side: limbs move
   float margin = 0.04f;  // of the frame kept free at the tightest side
   float zoom = 1.0f;     // > 1 fills more of the frame
 };

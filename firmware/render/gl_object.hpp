@@ -38,13 +38,27 @@ class GlObject {
 };
 
 namespace gl_delete {
-inline void buffer(GLuint n) { glDeleteBuffers(1, &n); }
-inline void vertex_array(GLuint n) { glDeleteVertexArrays(1, &n); }
-inline void texture(GLuint n) { glDeleteTextures(1, &n); }
-inline void renderbuffer(GLuint n) { glDeleteRenderbuffers(1, &n); }
-inline void framebuffer(GLuint n) { glDeleteFramebuffers(1, &n); }
-inline void shader(GLuint n) { glDeleteShader(n); }
-inline void program(GLuint n) { glDeleteProgram(n); }
+inline void buffer(GLuint n) {
+  glDeleteBuffers(1, &n);
+}
+inline void vertex_array(GLuint n) {
+  glDeleteVertexArrays(1, &n);
+}
+inline void texture(GLuint n) {
+  glDeleteTextures(1, &n);
+}
+inline void renderbuffer(GLuint n) {
+  glDeleteRenderbuffers(1, &n);
+}
+inline void framebuffer(GLuint n) {
+  glDeleteFramebuffers(1, &n);
+}
+inline void shader(GLuint n) {
+  glDeleteShader(n);
+}
+inline void program(GLuint n) {
+  glDeleteProgram(n);
+}
 }  // namespace gl_delete
 
 using GlBuffer = GlObject<gl_delete::buffer>;

@@ -14,7 +14,9 @@ struct Image {
 
   std::uint8_t at(int x, int y, int c) const {
     return rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(width) +
-                static_cast<std::size_t>(x)) * 3 + static_cast<std::size_t>(c)];
+                static_cast<std::size_t>(x)) *
+                   3 +
+               static_cast<std::size_t>(c)];
   }
 };
 

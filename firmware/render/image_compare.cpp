@@ -52,9 +52,10 @@ double ssim(const Image& a, const Image& b) {
 }  // namespace
 
 std::string ImageDifference::str() const {
-  return fmt::format("max channel difference {}, mean {:.3f}, {:.3f} % of pixels over threshold, "
-                     "SSIM {:.4f}",
-                     max_channel, mean_channel, 100.0 * fraction_over, ssim);
+  return fmt::format(
+      "max channel difference {}, mean {:.3f}, {:.3f} % of pixels over threshold, "
+      "SSIM {:.4f}",
+      max_channel, mean_channel, 100.0 * fraction_over, ssim);
 }
 
 ImageDifference compare_images(const Image& a, const Image& b, int threshold) {

@@ -9,10 +9,10 @@
 namespace mimic::render {
 
 struct ImageDifference {
-  int max_channel = 0;          // largest |a - b| of any channel of any pixel, 0..255
-  double mean_channel = 0.0;    // mean |a - b| over all channels
-  double fraction_over = 0.0;   // pixels whose largest channel difference exceeds the threshold
-  double ssim = 1.0;            // mean SSIM of the luminance, 8x8 windows with stride 4
+  int max_channel = 0;         // largest |a - b| of any channel of any pixel, 0..255
+  double mean_channel = 0.0;   // mean |a - b| over all channels
+  double fraction_over = 0.0;  // pixels whose largest channel difference exceeds the threshold
+  double ssim = 1.0;           // mean SSIM of the luminance, 8x8 windows with stride 4
   std::string str() const;
 };
 

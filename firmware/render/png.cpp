@@ -83,8 +83,8 @@ void encode(int fd, const Image& image, PngIo& io) {
 
 void write_png(const std::filesystem::path& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
-      image.rgb.size() != static_cast<std::size_t>(image.width) *
-                              static_cast<std::size_t>(image.height) * 3)
+      image.rgb.size() !=
+          static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3)
     throw error_at(path.string(), "the image to write is empty or its size does not match");
   write_file_atomic(path, [&](int fd) {
     PngIo io;
@@ -122,11 +122,13 @@ Image read_png(const std::filesystem::path& path) {
   image.height = static_cast<int>(png_get_image_height(s.png, s.info));
   if (png_get_rowbytes(s.png, s.info) != static_cast<std::size_t>(image.width) * 3)
     throw error_at(path.string(), "unsupported PNG pixel layout");
-  image.rgb.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) * 3);
+  image.rgb.resize(static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height) *
+                   3);
   for (int y = 0; y < image.height; ++y)
-    png_read_row(s.png, image.rgb.data() + static_cast<std::size_t>(y) *
-                                               static_cast<std::size_t>(image.width) * 3,
-                 nullptr);
+    png_read_row(
+        s.png,
+        image.rgb.data() + static_cast<std::size_t>(y) * static_cast<std::size_t>(image.width) * 3,
+        nullptr);
   png_read_end(s.png, nullptr);
   return image;
 }

@@ -6,9 +6,9 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/LU>
 #include <GLES3/gl3.h>
 #include <fmt/format.h>
+#include <Eigen/LU>
 
 #include "firmware/core/log.hpp"
 #include "firmware/render/framing.hpp"
@@ -109,7 +109,7 @@ struct Renderer::State {
   bool have_character = false;
   bool character_uploaded = false;
   PackedSkin packed;
-  std::vector<float> blended;       // CPU path: #V by 3 positions then #V by 3 normals
+  std::vector<float> blended;  // CPU path: #V by 3 positions then #V by 3 normals
   std::size_t upload_bytes = 0;
 
   bool gl_ready = false;
@@ -175,13 +175,13 @@ void Renderer::State::upload_character() {
   if (2 + groups > max_attributes)
     throw error_at(kWhere, fmt::format("K = {} slots need {} vertex attributes, the GPU has {}",
                                        skin.slots, 2 + groups, max_attributes));
-  character_program = link(shaders::character_vertex(), shaders::character_fragment(),
-                           "character");
+  character_program = link(shaders::character_vertex(), shaders::character_fragment(), "character");
 
   const auto V = static_cast<std::size_t>(skin.vertex_count);
   if (gpu) {
     upload_gpu_blend();  // sets positions_width, positions_height
-    normals_offset = static_cast<std::size_t>(positions_width) * positions_height * 4 * sizeof(float);
+    normals_offset =
+        static_cast<std::size_t>(positions_width) * positions_height * 4 * sizeof(float);
   } else {
     blended.assign(V * 6, 0.0f);
     normals_offset = V * 3 * sizeof(float);
@@ -200,8 +200,8 @@ void Renderer::State::upload_character() {
                static_cast<GLsizeiptr>(character.faces.size() * sizeof(std::int32_t)),
                character.faces.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ARRAY_BUFFER, blended_buffer.get());
-  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, static_cast<GLsizei>((gpu ? 4 : 3) * sizeof(float)),
-                        nullptr);
+  glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE,
+                        static_cast<GLsizei>((gpu ? 4 : 3) * sizeof(float)), nullptr);
   glVertexAttribPointer(1, 3, GL_FLOAT, GL_FALSE, 0, reinterpret_cast<const void*>(normals_offset));
   glEnableVertexAttribArray(0);
   glEnableVertexAttribArray(1);
@@ -223,13 +223,14 @@ void Renderer::State::upload_gpu_blend() {
   positions_width = std::min(skin.vertex_count, 2048);
   positions_height = (skin.vertex_count + positions_width - 1) / positions_width;
   if (rings_height > max_texture_size || positions_height > max_texture_size)
-    throw error_at(kWhere, fmt::format("#V = {} vertices, #F = {} faces exceed the GPU's texture "
-                                       "height {}", skin.vertex_count,
-                                       character.faces.size() / 3, max_texture_size));
-  blend_program = link(shaders::blend_vertex(groups), shaders::null_fragment(), "blend",
-                       {"tf_position"});
-  normal_program = link(shaders::normal_vertex(), shaders::null_fragment(), "normal",
-                        {"tf_normal"});
+    throw error_at(kWhere,
+                   fmt::format("#V = {} vertices, #F = {} faces exceed the GPU's texture "
+                               "height {}",
+                               skin.vertex_count, character.faces.size() / 3, max_texture_size));
+  blend_program =
+      link(shaders::blend_vertex(groups), shaders::null_fragment(), "blend", {"tf_position"});
+  normal_program =
+      link(shaders::normal_vertex(), shaders::null_fragment(), "normal", {"tf_normal"});
 
   blend_vao = make_vertex_array();
   glBindVertexArray(blend_vao.get());
@@ -241,7 +242,8 @@ void Renderer::State::upload_gpu_blend() {
   glEnableVertexAttribArray(0);
   slot_buffer = make_buffer();
   glBindBuffer(GL_ARRAY_BUFFER, slot_buffer.get());
-  glBufferData(GL_ARRAY_BUFFER, static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
+  glBufferData(GL_ARRAY_BUFFER,
+               static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
                packed.words.data(), GL_STATIC_DRAW);
   const auto stride = static_cast<GLsizei>(groups * 4 * sizeof(std::uint32_t));
   for (int g = 0; g < groups; ++g) {
@@ -297,11 +299,10 @@ void Renderer::State::ensure_framebuffer(const FrameTarget& t) {
   glBindFramebuffer(GL_FRAMEBUFFER, msaa_framebuffer.get());
   glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
                             msaa_colour.get());
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
-                            msaa_depth.get());
+  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, msaa_depth.get());
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-    throw error_at(kWhere, fmt::format("cannot make a {}x{} framebuffer with {} samples",
-                                       t.width, t.height, samples));
+    throw error_at(kWhere, fmt::format("cannot make a {}x{} framebuffer with {} samples", t.width,
+                                       t.height, samples));
 }
 
 void Renderer::State::upload_transforms(std::span<const float> transforms) {
@@ -412,7 +413,8 @@ void Renderer::State::draw_frame() {
   set(b, "u_floor", look.floor);
   set(b, "u_height", framing.extent.y());
   set(b, "u_eye", framing.eye);
-  set(b, "u_inverse_view_projection", Eigen::Matrix4f((framing.projection * framing.view).inverse()));
+  set(b, "u_inverse_view_projection",
+      Eigen::Matrix4f((framing.projection * framing.view).inverse()));
   glUniform2f(glGetUniformLocation(b, "u_footprint"), framing.extent.x(), framing.extent.z());
   glBindVertexArray(empty_vao.get());
   glDrawArrays(GL_TRIANGLES, 0, 3);
@@ -458,8 +460,8 @@ void Renderer::set_character(const Character& character, const Look& look) {
 bool Renderer::render(std::span<const float> transforms) {
   State& s = *state_;
   if (!s.have_character) throw error_at(kWhere, "render() before set_character()");
-  const auto expected = static_cast<std::size_t>(s.character.skin.transform_count) *
-                        deform::kTransformFloats;
+  const auto expected =
+      static_cast<std::size_t>(s.character.skin.transform_count) * deform::kTransformFloats;
   if (transforms.size() != expected)
     throw error_at(kWhere, fmt::format("{} transform floats given, expected T x 12 = {}",
                                        transforms.size(), expected));
@@ -487,8 +489,14 @@ bool Renderer::render(std::span<const float> transforms) {
   return true;
 }
 
-FrameTarget Renderer::last_target() const { return state_->target; }
-BlendPath Renderer::blend_path() const { return state_->options.blend; }
-std::size_t Renderer::last_upload_bytes() const { return state_->upload_bytes; }
+FrameTarget Renderer::last_target() const {
+  return state_->target;
+}
+BlendPath Renderer::blend_path() const {
+  return state_->options.blend;
+}
+std::size_t Renderer::last_upload_bytes() const {
+  return state_->upload_bytes;
+}
 
 }  // namespace mimic::render

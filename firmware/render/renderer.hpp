@@ -4,8 +4,9 @@
 // Per frame the CPU sends only the T control transforms (T by 12 floats, deform/blend.hpp) and a
 // few uniforms; a vertex shader blends them, X = W R (Eq. 8), from per-vertex slot attributes
 // uploaded once per character (skin_attributes.hpp), in one transform-feedback pass whose output
-// both the shadow and the lit pass draw (so the blend runs once a frame, not once a pass). BlendPath::cpu is the fallback: blend on the
-// CPU (deform::blend_vertices), recompute normals, upload #V by 6 floats a frame.
+// both the shadow and the lit pass draw (so the blend runs once a frame, not once a pass).
+// BlendPath::cpu is the fallback: blend on the CPU (deform::blend_vertices), recompute normals,
+// upload #V by 6 floats a frame.
 //
 // Passes: the character flattened onto the floor as its shadow (into alpha), the backdrop (a
 // gradient and a floor with a soft contact shade, darkened by that shadow) in one full-screen

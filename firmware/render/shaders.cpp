@@ -55,7 +55,8 @@ void accumulate(uvec4 slots, inout vec4 r0, inout vec4 r1, inout vec4 r2, inout 
 void main() {
   vec4 r0 = vec4(0.0), r1 = vec4(0.0), r2 = vec4(0.0);
   float total = 0.0;
-)" + slot_calls(blend_groups) + R"(
+)" + slot_calls(blend_groups) +
+         R"(
   // The weights were quantized to 16 bits: renormalize so they sum to 1 again.
   float s = total > 0.0 ? 1.0 / total : 0.0;
   vec4 q = vec4(a_position, 1.0);

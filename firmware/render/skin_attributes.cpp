@@ -25,8 +25,8 @@ PackedSkin pack_skin(const deform::BlendSkin& skin) {
       const float w = skin.weight[v * K + k];
       const std::uint16_t t = skin.index[v * K + k];
       if (!(w >= 0.0f && w <= 1.0f))
-        throw error_at("blend skin", fmt::format("vertex {} slot {}: weight {} is not in [0, 1]",
-                                                 v, k, w));
+        throw error_at("blend skin",
+                       fmt::format("vertex {} slot {}: weight {} is not in [0, 1]", v, k, w));
       if (t >= skin.transform_count)
         throw error_at("blend skin", fmt::format("vertex {} slot {}: transform index {} is not "
                                                  "below T = {}",

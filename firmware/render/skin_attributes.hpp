@@ -21,14 +21,18 @@ struct PackedSkin {
   std::vector<std::uint32_t> words;
 };
 
-inline int slot_groups(int slots) { return (slots + 3) / 4; }
+inline int slot_groups(int slots) {
+  return (slots + 3) / 4;
+}
 
 // Packs `skin`. Throws mimic::Error when a weight is outside [0, 1] or not finite, or an index is
 // not below T.
 PackedSkin pack_skin(const deform::BlendSkin& skin);
 
 // Unpacks slot `k` of a packed vertex (for tests and the shader's documentation).
-inline std::uint16_t packed_index(std::uint32_t word) { return static_cast<std::uint16_t>(word >> 16); }
+inline std::uint16_t packed_index(std::uint32_t word) {
+  return static_cast<std::uint16_t>(word >> 16);
+}
 inline float packed_weight(std::uint32_t word) {
   return static_cast<float>(word & 0xffffu) * (1.0f / 65535.0f);
 }

@@ -4,8 +4,8 @@
 #include <cmath>
 #include <queue>
 
-#include <Eigen/Geometry>
 #include <fmt/format.h>
+#include <Eigen/Geometry>
 
 #include "firmware/core/error.hpp"
 
@@ -18,7 +18,8 @@ using Vec3 = Eigen::Vector3d;
 // Anthropometric heights as fractions of stature (Drillis & Contini 1966).
 constexpr double kShoulderHeight = 0.818, kHipHeight = 0.51, kHipCenterHeight = 0.53,
                  kKneeHeight = 0.285, kAnkleHeight = 0.045, kHeadHeight = 0.935;
-constexpr int kSmoothingIterations = 12;  // weight smoothing over the surface (about 12 edges' reach)
+constexpr int kSmoothingIterations =
+    12;  // weight smoothing over the surface (about 12 edges' reach)
 // Arm segment lengths (upper arm, forearm, to the Kinect hand point) as fractions of stature.
 constexpr double kUpperArm = 0.186, kForearm = 0.146, kHandPoint = 0.05, kHandLength = 0.108;
 
@@ -42,8 +43,10 @@ Vertices canonical_vertices(const geometry::TriMesh& mesh, double height_mm) {
   int nt = 0, na = 0;
   for (Eigen::Index i = 0; i < V.rows(); ++i) {
     const double h = V(i, 1) / height_mm;
-    if (h < 0.02) toe += V(i, 2), ++nt;
-    else if (h > 0.05 && h < 0.1) ankle += V(i, 2), ++na;
+    if (h < 0.02)
+      toe += V(i, 2), ++nt;
+    else if (h > 0.05 && h < 0.1)
+      ankle += V(i, 2), ++na;
   }
   const bool flip = nt > 0 && na > 0 && toe / nt < ankle / na;
   if (flip) V.col(2) *= -1;
@@ -151,7 +154,8 @@ KinectJoints place_joints(const Vertices& V, double H, const Geodesic& G) {
       if (V(i, 0) * side > 0 && V(i, 1) > kKneeHeight * H && G.distance[i] < 1e299 &&
           (tip < 0 || G.distance[i] > G.distance[tip]))
         tip = static_cast<int>(i);
-    if (tip < 0) throw Error("body mesh: no arm found on the " + std::string(left ? "left" : "right"));
+    if (tip < 0)
+      throw Error("body mesh: no arm found on the " + std::string(left ? "left" : "right"));
     // The point of the fingertip's surface path `length` back from the tip, moved inside the limb.
     auto on_arm = [&](double length) {
       int i = tip;
@@ -172,9 +176,11 @@ KinectJoints place_joints(const Vertices& V, double H, const Geodesic& G) {
   }
   const double torso_z = 0.5 * (band_centroid(V, kHipCenterHeight * H, 0.01 * H, 1, torso_x).z() +
                                 band_centroid(V, kHipCenterHeight * H, 0.01 * H, -1, torso_x).z());
-  const double chest_z = 0.5 * (J(index(Joint::ShoulderLeft), 2) + J(index(Joint::ShoulderRight), 2));
+  const double chest_z =
+      0.5 * (J(index(Joint::ShoulderLeft), 2) + J(index(Joint::ShoulderRight), 2));
   const Vec3 hc(0, kHipCenterHeight * H, torso_z);
-  const Vec3 sc(0, 0.5 * (J(index(Joint::ShoulderLeft), 1) + J(index(Joint::ShoulderRight), 1)), chest_z);
+  const Vec3 sc(0, 0.5 * (J(index(Joint::ShoulderLeft), 1) + J(index(Joint::ShoulderRight), 1)),
+                chest_z);
   set(Joint::HipCenter, hc);
   set(Joint::ShoulderCenter, sc);
   set(Joint::Spine, hc + 0.2 * (sc - hc));
@@ -249,8 +255,10 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
     int b1 = b_nearest, b2 = b_nearest;
     for (int b = 1; b < kJointCount; ++b) {
       if (!visible[b] || d[b] > 2.0 * nearest + 0.02 * rig.joints(index(Joint::Head), 1)) continue;
-      if (d[b] < d1) d2 = d1, b2 = b1, d1 = d[b], b1 = b;
-      else if (d[b] < d2) d2 = d[b], b2 = b;
+      if (d[b] < d1)
+        d2 = d1, b2 = b1, d1 = d[b], b1 = b;
+      else if (d[b] < d2)
+        d2 = d[b], b2 = b;
     }
     if (d1 > 1e299) d1 = nearest, b1 = b_nearest;
     const double r = d2 < 1e299 ? std::pow(d1 / std::max(d2, 1e-9), 8) : 0.0;
@@ -271,7 +279,9 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
     for (Eigen::Index i = 0; i < W.rows(); ++i) {
       Eigen::RowVectorXf mean = Eigen::RowVectorXf::Zero(kJointCount);
       for (const int j : adjacent[i]) mean += W.row(j);
-      next.row(i) = adjacent[i].empty() ? W.row(i) : (0.5f * W.row(i) + 0.5f * mean / adjacent[i].size()).eval();
+      next.row(i) = adjacent[i].empty()
+                        ? W.row(i)
+                        : (0.5f * W.row(i) + 0.5f * mean / adjacent[i].size()).eval();
     }
     W.swap(next);
   }
@@ -330,7 +340,8 @@ BodyRig rig_body(const geometry::TriMesh& mesh, const BodyOptions& options) {
     throw Error(fmt::format("body mesh: {} vertices, {} triangles; a human body needs more",
                             mesh.V.rows(), mesh.F.rows()));
   if (!(options.height_mm >= 1199.999 && options.height_mm <= 2000.001))
-    throw error_at("--height", fmt::format("{} m: expected a person's height, 1.2 .. 2.0 m", options.height_mm / 1000));
+    throw error_at("--height", fmt::format("{} m: expected a person's height, 1.2 .. 2.0 m",
+                                           options.height_mm / 1000));
   if (!(options.girth >= 0.799999 && options.girth <= 1.200001))
     throw error_at("--girth", fmt::format("{} is outside 0.8 .. 1.2", options.girth));
   BodyRig rig;
@@ -339,7 +350,10 @@ BodyRig rig_body(const geometry::TriMesh& mesh, const BodyOptions& options) {
   const double H = options.height_mm;
   // The pelvis vertex the surface distances start from.
   Eigen::Index pelvis = 0;
-  (rig.V.rowwise() - Eigen::RowVector3d(0, kHipCenterHeight * H, 0)).rowwise().squaredNorm().minCoeff(&pelvis);
+  (rig.V.rowwise() - Eigen::RowVector3d(0, kHipCenterHeight * H, 0))
+      .rowwise()
+      .squaredNorm()
+      .minCoeff(&pelvis);
   const Geodesic G = geodesic_from(rig.V, rig.F, static_cast<int>(pelvis));
   rig.joints = place_joints(rig.V, H, G);
   weigh(rig, G, 0.08 * H);
@@ -350,12 +364,16 @@ BodyRig rig_body(const geometry::TriMesh& mesh, const BodyOptions& options) {
 RigPose pose_rig(const BodyRig& rig, const KinectJoints& T) {
   const KinectJoints& R0 = rig.joints;
   auto row = [](const KinectJoints& M, Joint j) { return Vec3(M.row(index(j))); };
-  const Eigen::Matrix3d pelvis =
-      frame(row(T, Joint::Spine) - row(T, Joint::HipCenter), row(T, Joint::HipLeft) - row(T, Joint::HipRight)) *
-      frame(row(R0, Joint::Spine) - row(R0, Joint::HipCenter), row(R0, Joint::HipLeft) - row(R0, Joint::HipRight)).transpose();
-  const Eigen::Matrix3d chest =
-      frame(row(T, Joint::ShoulderCenter) - row(T, Joint::Spine), row(T, Joint::ShoulderLeft) - row(T, Joint::ShoulderRight)) *
-      frame(row(R0, Joint::ShoulderCenter) - row(R0, Joint::Spine), row(R0, Joint::ShoulderLeft) - row(R0, Joint::ShoulderRight)).transpose();
+  const Eigen::Matrix3d pelvis = frame(row(T, Joint::Spine) - row(T, Joint::HipCenter),
+                                       row(T, Joint::HipLeft) - row(T, Joint::HipRight)) *
+                                 frame(row(R0, Joint::Spine) - row(R0, Joint::HipCenter),
+                                       row(R0, Joint::HipLeft) - row(R0, Joint::HipRight))
+                                     .transpose();
+  const Eigen::Matrix3d chest = frame(row(T, Joint::ShoulderCenter) - row(T, Joint::Spine),
+                                      row(T, Joint::ShoulderLeft) - row(T, Joint::ShoulderRight)) *
+                                frame(row(R0, Joint::ShoulderCenter) - row(R0, Joint::Spine),
+                                      row(R0, Joint::ShoulderLeft) - row(R0, Joint::ShoulderRight))
+                                    .transpose();
   RigPose pose;
   pose.rotation[0] = pelvis;
   pose.joints.row(0) = T.row(0);
@@ -364,9 +382,12 @@ RigPose pose_rig(const BodyRig& rig, const KinectJoints& T) {
     // The frame this bone swings from: the pelvis or chest for bones leaving the torso's joints,
     // else the parent bone's rotation.
     Eigen::Matrix3d base;
-    if (p == index(Joint::HipCenter)) base = pelvis;
-    else if (p == index(Joint::Spine) || p == index(Joint::ShoulderCenter)) base = chest;
-    else base = pose.rotation[p];
+    if (p == index(Joint::HipCenter))
+      base = pelvis;
+    else if (p == index(Joint::Spine) || p == index(Joint::ShoulderCenter))
+      base = chest;
+    else
+      base = pose.rotation[p];
     const Vec3 rest = Vec3(R0.row(j)) - Vec3(R0.row(p));
     const Vec3 target = Vec3(T.row(j)) - Vec3(T.row(p));
     pose.rotation[j] = min_arc(base * rest, target) * base;

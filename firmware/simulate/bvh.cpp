@@ -44,7 +44,8 @@ std::string lower(std::string s) {
 
 class Parser {
  public:
-  Parser(const std::string& text, std::string name) : tokens_(tokenize(text)), name_(std::move(name)) {}
+  Parser(const std::string& text, std::string name)
+      : tokens_(tokenize(text)), name_(std::move(name)) {}
 
   BvhClip parse() {
     BvhClip clip;
@@ -70,9 +71,10 @@ class Parser {
     if (available < static_cast<std::size_t>(n) * channels) {
       const int complete = channels ? static_cast<int>(available / channels) : 0;
       const int line = pos_ < tokens_.size() ? tokens_.back().line : ft.line;
-      throw Error(fmt::format("{}:{}: the header promises {} frames of {} values, the file holds "
-                              "{} complete frames",
-                              name_, line, n, channels, complete));
+      throw Error(
+          fmt::format("{}:{}: the header promises {} frames of {} values, the file holds "
+                      "{} complete frames",
+                      name_, line, n, channels, complete));
     }
     clip.motion.resize(n, channels);
     for (Eigen::Index f = 0; f < n; ++f)
@@ -81,7 +83,8 @@ class Parser {
     // whole extra frames are ignored with a warning, anything else is an error.
     const std::size_t extra = tokens_.size() - pos_;
     if (extra > 0 && (channels == 0 || extra % channels != 0))
-      fail(tokens_[pos_], fmt::format("{} values after the last of {} frames of {} values", extra, n, channels));
+      fail(tokens_[pos_],
+           fmt::format("{} values after the last of {} frames of {} values", extra, n, channels));
     if (extra > 0)
       log::warn("{}:{}: {} more frames than the header's {}; ignored", name_, tokens_[pos_].line,
                 extra / channels, n);
@@ -111,7 +114,8 @@ class Parser {
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used != t.text.size() || !std::isfinite(v)) fail(t, "expected a number, found '" + t.text + "'");
+    if (used != t.text.size() || !std::isfinite(v))
+      fail(t, "expected a number, found '" + t.text + "'");
     return v;
   }
   Eigen::Vector3d offset() {
@@ -152,15 +156,20 @@ class Parser {
       const std::string w = lower(t.text);
       if (w == "}") return;
       if (end_site) fail(t, "expected '}' closing End Site of '" + clip.joints[parent].name + "'");
-      if (w == "joint") parse_joint(clip, index, false);
-      else if (w == "end") parse_joint(clip, index, true);
-      else fail(t, "expected JOINT, End Site or '}' in joint '" + j.name + "', found '" + t.text + "'");
+      if (w == "joint")
+        parse_joint(clip, index, false);
+      else if (w == "end")
+        parse_joint(clip, index, true);
+      else
+        fail(t,
+             "expected JOINT, End Site or '}' in joint '" + j.name + "', found '" + t.text + "'");
     }
   }
 
   BvhChannel channel(const Token& t) const {
     const std::string w = lower(t.text);
-    static const char* names[] = {"xposition", "yposition", "zposition", "xrotation", "yrotation", "zrotation"};
+    static const char* names[] = {"xposition", "yposition", "zposition",
+                                  "xrotation", "yrotation", "zrotation"};
     for (int k = 0; k < 6; ++k)
       if (w == names[k]) return static_cast<BvhChannel>(k);
     fail(t, "unknown channel '" + t.text + "' (expected X/Y/Z position or rotation)");
@@ -182,12 +191,27 @@ LocalPose local_pose(const BvhJoint& j, const double* values) {
   for (std::size_t c = 0; c < j.channels.size(); ++c) {
     const double v = values ? values[j.first_channel + c] : 0.0;
     switch (j.channels[c]) {
-      case BvhChannel::Xposition: p.translation.x() += v; break;
-      case BvhChannel::Yposition: p.translation.y() += v; break;
-      case BvhChannel::Zposition: p.translation.z() += v; break;
-      case BvhChannel::Xrotation: p.rotation *= Eigen::Quaterniond(Eigen::AngleAxisd(v * M_PI / 180, Eigen::Vector3d::UnitX())); break;
-      case BvhChannel::Yrotation: p.rotation *= Eigen::Quaterniond(Eigen::AngleAxisd(v * M_PI / 180, Eigen::Vector3d::UnitY())); break;
-      case BvhChannel::Zrotation: p.rotation *= Eigen::Quaterniond(Eigen::AngleAxisd(v * M_PI / 180, Eigen::Vector3d::UnitZ())); break;
+      case BvhChannel::Xposition:
+        p.translation.x() += v;
+        break;
+      case BvhChannel::Yposition:
+        p.translation.y() += v;
+        break;
+      case BvhChannel::Zposition:
+        p.translation.z() += v;
+        break;
+      case BvhChannel::Xrotation:
+        p.rotation *=
+            Eigen::Quaterniond(Eigen::AngleAxisd(v * M_PI / 180, Eigen::Vector3d::UnitX()));
+        break;
+      case BvhChannel::Yrotation:
+        p.rotation *=
+            Eigen::Quaterniond(Eigen::AngleAxisd(v * M_PI / 180, Eigen::Vector3d::UnitY()));
+        break;
+      case BvhChannel::Zrotation:
+        p.rotation *=
+            Eigen::Quaterniond(Eigen::AngleAxisd(v * M_PI / 180, Eigen::Vector3d::UnitZ()));
+        break;
     }
   }
   return p;
@@ -213,7 +237,9 @@ BvhClip parse_bvh(const std::string& text, const std::string& name) {
   return clip;
 }
 
-BvhClip read_bvh(const std::filesystem::path& path) { return parse_bvh(read_file(path), path.string()); }
+BvhClip read_bvh(const std::filesystem::path& path) {
+  return parse_bvh(read_file(path), path.string());
+}
 
 JointFrames bvh_rest_pose(const BvhClip& clip) {
   std::vector<LocalPose> local;

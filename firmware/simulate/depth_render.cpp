@@ -13,7 +13,8 @@ using capture::kDepthWidth;
 
 namespace {
 // |cos| of the angle between a triangle's normal and the ray to its centroid.
-float incidence_cosine(const Eigen::Vector3f& A, const Eigen::Vector3f& B, const Eigen::Vector3f& C) {
+float incidence_cosine(const Eigen::Vector3f& A, const Eigen::Vector3f& B,
+                       const Eigen::Vector3f& C) {
   const Eigen::Vector3f nrm = (B - A).cross(C - A);
   const Eigen::Vector3f ray = A + B + C;
   const float denom = nrm.norm() * ray.norm();
@@ -47,9 +48,11 @@ void draw_triangles(const capture::Intrinsics& K,
     const float area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
     if (std::abs(area) < 1e-12f) continue;
     const int u_lo = std::max(0, static_cast<int>(std::ceil(std::min({x0, x1, x2}))));
-    const int u_hi = std::min(kDepthWidth - 1, static_cast<int>(std::floor(std::max({x0, x1, x2}))));
+    const int u_hi =
+        std::min(kDepthWidth - 1, static_cast<int>(std::floor(std::max({x0, x1, x2}))));
     const int v_lo = std::max(0, static_cast<int>(std::ceil(std::min({y0, y1, y2}))));
-    const int v_hi = std::min(kDepthHeight - 1, static_cast<int>(std::floor(std::max({y0, y1, y2}))));
+    const int v_hi =
+        std::min(kDepthHeight - 1, static_cast<int>(std::floor(std::max({y0, y1, y2}))));
     if (u_lo > u_hi || v_lo > v_hi) continue;
     float cosine = -1.0f;  // computed at the first pixel the triangle wins (most win none)
     const float inv_area = 1.0f / area;

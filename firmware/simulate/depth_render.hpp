@@ -23,7 +23,8 @@ struct DepthImage {
 
 // Draws triangles F over vertices P (#P by 3, this view's camera space, mm); with_cosine = false
 // skips the normals (the projector's view only needs depth).
-void draw_triangles(const capture::Intrinsics& K, const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>& P,
+void draw_triangles(const capture::Intrinsics& K,
+                    const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>& P,
                     const geometry::Faces& F, DepthImage& image, bool with_cosine = true);
 
 // Draws the plane n . p = d (camera space, n unit) where it lies in front of the view.

@@ -12,9 +12,9 @@ using capture::kDepthWidth;
 
 constexpr float kGrazingStart = 0.26f;            // cos 75 degrees: holes begin
 constexpr float kGrazingAll = 0.12f;              // cos 83 degrees: all holes
-constexpr float kErodeProbability = 0.5f;        // a near surface's boundary pixel
+constexpr float kErodeProbability = 0.5f;         // a near surface's boundary pixel
 constexpr float kErodeSecondProbability = 0.25f;  // the pixel next to it
-constexpr float kCorrelatedShare = 0.8f;  // of the noise variance (see sense_depth)
+constexpr float kCorrelatedShare = 0.8f;          // of the noise variance (see sense_depth)
 constexpr float kNoiseScale = 1.425e-6f;  // capture::axial_noise_sigma_mm(z) = kNoiseScale z^2
 constexpr float kDisparityOffset = static_cast<float>(capture::kDisparityOffset);
 constexpr float kInverseDisparityScale = static_cast<float>(1.0 / capture::kDisparityScale);
@@ -44,7 +44,8 @@ class Random {
 };
 
 // out = the 3x3 box mean of in (edges clamped), via `tmp`.
-void box_filter_3x3(const std::vector<float>& in, std::vector<float>& out, std::vector<float>& tmp) {
+void box_filter_3x3(const std::vector<float>& in, std::vector<float>& out,
+                    std::vector<float>& tmp) {
   tmp.resize(in.size());
   out.resize(in.size());
   for (int v = 0; v < kDepthHeight; ++v) {
@@ -64,14 +65,16 @@ void box_filter_3x3(const std::vector<float>& in, std::vector<float>& out, std::
 
 }  // namespace
 
-void sense_depth(const capture::Intrinsics& K, const DepthImage& camera, const DepthImage& projector, bool noise,
-                 std::uint64_t seed, SensorScratch& scratch, std::vector<std::uint16_t>& raw) {
+void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
+                 const DepthImage& projector, bool noise, std::uint64_t seed,
+                 SensorScratch& scratch, std::vector<std::uint16_t>& raw) {
   raw.assign(kDepthPixels, capture::kNoReading);
   const float* z = camera.z.data();
   const float* c = camera.cosine.data();
   if (!noise) {
     for (int i = 0; i < kDepthPixels; ++i)
-      if (z[i] >= capture::kMinRangeMm && z[i] <= capture::kMaxRangeMm) raw[i] = capture::mm_to_disparity(z[i]);
+      if (z[i] >= capture::kMinRangeMm && z[i] <= capture::kMaxRangeMm)
+        raw[i] = capture::mm_to_disparity(z[i]);
     return;
   }
   Random rng(seed);
@@ -90,7 +93,9 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera, const D
       if (depth < capture::kMinRangeMm || depth > capture::kMaxRangeMm) continue;
       const float cosine = c[i];
       if (cosine < kGrazingAll) continue;
-      if (cosine < kGrazingStart && rng.uniform() < (kGrazingStart - cosine) / (kGrazingStart - kGrazingAll)) continue;
+      if (cosine < kGrazingStart &&
+          rng.uniform() < (kGrazingStart - cosine) / (kGrazingStart - kGrazingAll))
+        continue;
       // The projector's ray to this point (same row, column u + fx b / z): a nearer surface there
       // means the point lies in its shadow.
       const int pu = static_cast<int>(std::lround(u + fx_offset / depth));
@@ -103,9 +108,10 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera, const D
       const auto beyond = [&](int j) {
         return j >= 0 && j < kDepthPixels && (z[j] == 0 || z[j] > depth * 1.05f + 50);
       };
-      const bool boundary = beyond(i - 1) || beyond(i + 1) || beyond(i - kDepthWidth) || beyond(i + kDepthWidth);
-      const bool second = !boundary && (beyond(i - 2) || beyond(i + 2) || beyond(i - 2 * kDepthWidth) ||
-                                        beyond(i + 2 * kDepthWidth));
+      const bool boundary =
+          beyond(i - 1) || beyond(i + 1) || beyond(i - kDepthWidth) || beyond(i + kDepthWidth);
+      const bool second = !boundary && (beyond(i - 2) || beyond(i + 2) ||
+                                        beyond(i - 2 * kDepthWidth) || beyond(i + 2 * kDepthWidth));
       if (boundary && rng.uniform() < kErodeProbability) continue;
       if (second && rng.uniform() < kErodeSecondProbability) continue;
       const float grazing = 1.0f + 2.0f * (1.0f - cosine) * (1.0f - cosine);

@@ -33,7 +33,8 @@ struct SensorScratch {
 // camera, projector: the scene's z-buffers from the camera and from the projector (same
 // intrinsics, eye shifted by kProjectorOffsetMm along x); raw: 480*640 disparities out.
 // Deterministic for a seed.
-void sense_depth(const capture::Intrinsics& K, const DepthImage& camera, const DepthImage& projector, bool noise,
-                 std::uint64_t seed, SensorScratch& scratch, std::vector<std::uint16_t>& raw);
+void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
+                 const DepthImage& projector, bool noise, std::uint64_t seed,
+                 SensorScratch& scratch, std::vector<std::uint16_t>& raw);
 
 }  // namespace mimic::simulate

@@ -34,8 +34,12 @@ Name parse_name(std::string raw) {
     }
     // A word starts at an upper-case letter after a lower-case one ("LeftArm") or at the last
     // capital of a run followed by lower case ("LHip" -> "L", "Hip").
-    const auto up = [&](std::size_t k) { return std::isupper(static_cast<unsigned char>(raw[k])) != 0; };
-    const auto low = [&](std::size_t k) { return std::islower(static_cast<unsigned char>(raw[k])) != 0; };
+    const auto up = [&](std::size_t k) {
+      return std::isupper(static_cast<unsigned char>(raw[k])) != 0;
+    };
+    const auto low = [&](std::size_t k) {
+      return std::islower(static_cast<unsigned char>(raw[k])) != 0;
+    };
     if (up(i) && !cur.empty() && i > 0 &&
         (low(i - 1) || (up(i - 1) && i + 1 < raw.size() && low(i + 1))))
       words.push_back(cur), cur.clear();
@@ -45,10 +49,14 @@ Name parse_name(std::string raw) {
   std::vector<std::string> kept;
   for (std::size_t k = 0; k < words.size(); ++k) {
     const std::string& w = words[k];
-    if (w == "left" || w == "l") n.side = Side::left;
-    else if (w == "right" || w == "r") n.side = Side::right;
-    else if (w == "mixamorig" || w == "bip01" || w == "bip001" || w == "character1") continue;
-    else kept.push_back(w);
+    if (w == "left" || w == "l")
+      n.side = Side::left;
+    else if (w == "right" || w == "r")
+      n.side = Side::right;
+    else if (w == "mixamorig" || w == "bip01" || w == "bip001" || w == "character1")
+      continue;
+    else
+      kept.push_back(w);
   }
   for (const auto& w : kept) n.stem += w;
   return n;
@@ -90,7 +98,8 @@ struct Tree {
       if (contains_any(names[k].stem, prefer)) return k;
     return kids.empty() ? -1 : kids.front();
   }
-  int find(Side side, std::initializer_list<const char*> keys, std::initializer_list<const char*> exact,
+  int find(Side side, std::initializer_list<const char*> keys,
+           std::initializer_list<const char*> exact,
            std::initializer_list<const char*> exclude) const {
     for (std::size_t k = 0; k < names.size(); ++k) {
       const Name& n = names[k];
@@ -158,10 +167,18 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
   const Side sides[2] = {Side::left, Side::right};
   const char* side_name[2] = {"left", "right"};
   for (int s = 0; s < 2; ++s) {
-    elbow[s] = tree.find(sides[s], {"forearm", "elbow", "lowerarm", "lowarm"}, {}, {"hand", "finger"});
-    knee[s] = tree.find(sides[s], {"knee", "shin", "calf", "lowerleg", "lowleg"}, {"leg"}, {"up", "thigh"});
-    if (elbow[s] < 0) missing.push_back(fmt::format("{} elbow (a joint named like {}ForeArm, {}Elbow or {}LowerArm)", side_name[s], s ? "Right" : "Left", s ? "Right" : "Left", s ? "Right" : "Left"));
-    if (knee[s] < 0) missing.push_back(fmt::format("{} knee (a joint named like {}Leg, {}Knee, {}Shin or {}LowerLeg)", side_name[s], s ? "Right" : "Left", s ? "Right" : "Left", s ? "Right" : "Left", s ? "Right" : "Left"));
+    elbow[s] =
+        tree.find(sides[s], {"forearm", "elbow", "lowerarm", "lowarm"}, {}, {"hand", "finger"});
+    knee[s] = tree.find(sides[s], {"knee", "shin", "calf", "lowerleg", "lowleg"}, {"leg"},
+                        {"up", "thigh"});
+    if (elbow[s] < 0)
+      missing.push_back(fmt::format(
+          "{} elbow (a joint named like {}ForeArm, {}Elbow or {}LowerArm)", side_name[s],
+          s ? "Right" : "Left", s ? "Right" : "Left", s ? "Right" : "Left"));
+    if (knee[s] < 0)
+      missing.push_back(fmt::format(
+          "{} knee (a joint named like {}Leg, {}Knee, {}Shin or {}LowerLeg)", side_name[s],
+          s ? "Right" : "Left", s ? "Right" : "Left", s ? "Right" : "Left", s ? "Right" : "Left"));
   }
   const int head = tree.find(Side::none, {}, {"head"}, {});
   if (head < 0) missing.push_back("head (a joint named Head)");
@@ -169,14 +186,17 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
     if (elbow[s] >= 0) {
       shoulder[s] = tree.parent_skipping_helpers(elbow[s]);
       wrist[s] = tree.child(elbow[s], {"hand", "wrist"});
-      if (shoulder[s] < 0) missing.push_back(fmt::format("{} shoulder (the elbow's parent)", side_name[s]));
-      if (wrist[s] < 0) missing.push_back(fmt::format("{} wrist (a child of the elbow)", side_name[s]));
+      if (shoulder[s] < 0)
+        missing.push_back(fmt::format("{} shoulder (the elbow's parent)", side_name[s]));
+      if (wrist[s] < 0)
+        missing.push_back(fmt::format("{} wrist (a child of the elbow)", side_name[s]));
     }
     if (knee[s] >= 0) {
       hip[s] = tree.parent_skipping_helpers(knee[s]);
       ankle[s] = tree.child(knee[s], {"foot", "ankle"});
       if (hip[s] < 0) missing.push_back(fmt::format("{} hip (the knee's parent)", side_name[s]));
-      if (ankle[s] < 0) missing.push_back(fmt::format("{} ankle (a child of the knee)", side_name[s]));
+      if (ankle[s] < 0)
+        missing.push_back(fmt::format("{} ankle (a child of the knee)", side_name[s]));
     }
   }
   if (!missing.empty())
@@ -222,7 +242,9 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
   std::vector<int> chain = tree.path_to_root(head);
   const auto it = std::find(chain.begin(), chain.end(), hip_center);
   if (it == chain.end())
-    throw Error(clip.path.string() + ": cannot map this skeleton to the Kinect joints; missing: a spine chain from the hips to the head");
+    throw Error(clip.path.string() +
+                ": cannot map this skeleton to the Kinect joints; missing: a spine chain from the "
+                "hips to the head");
   chain.erase(it + 1, chain.end());
   std::reverse(chain.begin(), chain.end());
   const Eigen::Vector3d mid = 0.5 * (P[shoulder[0]] + P[shoulder[1]]);
@@ -244,7 +266,8 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
 KinectJoints kinect_joints(const KinectMapping& mapping, const JointFrames& frames) {
   KinectJoints J = KinectJoints::Zero();
   for (int j = 0; j < kJointCount; ++j)
-    for (const auto& [b, w] : mapping.sources[j]) J.row(j) += w * frames[b].translation().transpose();
+    for (const auto& [b, w] : mapping.sources[j])
+      J.row(j) += w * frames[b].translation().transpose();
   return J;
 }
 

@@ -9,14 +9,15 @@
 //   ShoulderL/R       the elbow's parent (skipping *twist*/*roll* helpers)
 //   WristL/R          the elbow's child named *hand*/*wrist* (else its first child)
 //   HandL/R           halfway from the wrist to the mean of its children (knuckles), else the wrist
-//   KneeL/R           the first joint of that side named *knee*, *shin*, *calf*, *lowerleg* or *leg*
-//   HipL/R            the knee's parent;  AnkleL/R  the knee's child
-//   FootL/R           the ankle's child (toe base or end site), else the ankle
-//   HipCenter         the nearest common ancestor of the two hips
-//   Head              halfway from the joint named *head* to its child (end site), else the head
-//   ShoulderCenter    the point of the spine chain (HipCenter .. Head) nearest to the midpoint of
+//   KneeL/R           the first joint of that side named *knee*, *shin*, *calf*, *lowerleg* or
+//   *leg* HipL/R            the knee's parent;  AnkleL/R  the knee's child FootL/R           the
+//   ankle's child (toe base or end site), else the ankle HipCenter         the nearest common
+//   ancestor of the two hips Head              halfway from the joint named *head* to its child
+//   (end site), else the head ShoulderCenter    the point of the spine chain (HipCenter .. Head)
+//   nearest to the midpoint of
 //                     the shoulders at rest
-//   Spine             the point of that chain a fifth of its length from HipCenter to ShoulderCenter
+//   Spine             the point of that chain a fifth of its length from HipCenter to
+//   ShoulderCenter
 // So extra or differently named spine, neck, clavicle and finger joints do no harm. A skeleton
 // that lacks an elbow, knee or head on either side is refused with the list of what is missing.
 #include <array>

@@ -6,8 +6,8 @@
 #include <cstdio>
 #include <string>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
@@ -32,7 +32,8 @@ class Progress {
   explicit Progress(std::string mesh) : mesh_(std::move(mesh)), tty_(isatty(STDERR_FILENO) != 0) {}
   void phase(const std::string& name) {
     if (!tty_) return;
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     std::fprintf(stderr, "\rbake %s: %-12s (%.1f s)\x1b[K", mesh_.c_str(), name.c_str(), s);
     std::fflush(stderr);
   }
@@ -59,13 +60,15 @@ void run_bake(const BakeArgs& a) {
   deform::ReducedSpaceOptions options;
   options.fields = a.fields;
   options.isolines = a.isolines;
-  options.controls = a.controls == "loop" ? deform::ControlMode::per_loop : deform::ControlMode::per_isovalue;
+  options.controls =
+      a.controls == "loop" ? deform::ControlMode::per_loop : deform::ControlMode::per_isovalue;
   const auto start = std::chrono::steady_clock::now();
   Progress progress(a.mesh);
   progress.phase("import");
   const geometry::ImportResult imported = geometry::import_mesh(a.mesh);
   const std::uint64_t hash = deform::source_hash(a.mesh, deform::bake_params(options));
-  const double import_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double import_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   deform::BakeReport report;
   try {
     report = deform::bake(imported.mesh, options, hash, a.output,
@@ -75,12 +78,13 @@ void run_bake(const BakeArgs& a) {
     throw error_at(a.mesh, e.what());
   }
   progress.done();
-  const double total_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double total_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (a.json) {
     std::printf("%s\n", report_json(report, import_s, total_s).c_str());
   } else {
-    log::info("{}: {} vertices, {} controls, {} crossed triangles -> {} ({:.1f} MB) in {:.2f} s", a.mesh,
-              report.vertices, report.transforms, report.crossed_triangles, a.output,
+    log::info("{}: {} vertices, {} controls, {} crossed triangles -> {} ({:.1f} MB) in {:.2f} s",
+              a.mesh, report.vertices, report.transforms, report.crossed_triangles, a.output,
               report.cache_bytes / 1e6, total_s);
   }
 }

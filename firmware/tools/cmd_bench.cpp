@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
 #include "firmware/deform/cache.hpp"
@@ -47,7 +47,8 @@ void run_deform_bench(const DeformBenchArgs& a) {
   const auto start = std::chrono::steady_clock::now();
   const deform::CharacterCache cache = deform::CharacterCache::open(a.cache);
   deform::SolverOptions solver_options;
-  solver_options.iterations = a.iterations > 0 ? a.iterations : deform::default_iterations(a.solver);
+  solver_options.iterations =
+      a.iterations > 0 ? a.iterations : deform::default_iterations(a.solver);
   solver_options.handle_weight = a.handle_weight;
   (void)deform::make_solver(a.solver, cache, solver_options);  // what a kiosk does at load
   const double load_ms =
@@ -86,8 +87,7 @@ void run_deform_bench(const DeformBenchArgs& a) {
         "\"poses\": [%s]}\n",
         a.solver.c_str(), cache.vertex_count(), cache.face_count(), cache.transform_count(),
         cache.crossed_count(), a.handles, a.frames, solver_options.iterations, load_ms,
-        run.set_handles_ms,
-        percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
+        run.set_handles_ms, percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
         percentile(run.reconstruct_ms, 0.5), figure(worst.arap_energy_ratio, 4).c_str(),
         figure(worst.handle_residual, 6).c_str(), figure(worst.rms_to_arap, 6).c_str(),
         figure(worst.folded_fraction, 6).c_str(), poses.c_str());
@@ -100,8 +100,7 @@ void run_deform_bench(const DeformBenchArgs& a) {
               run.set_handles_ms);
   std::printf("solve (%d iterations) median %.4f ms, p99 %.4f ms; X = W R median %.4f ms\n",
               solver_options.iterations, percentile(run.solve_ms, 0.5),
-              percentile(run.solve_ms, 0.99),
-              percentile(run.reconstruct_ms, 0.5));
+              percentile(run.solve_ms, 0.99), percentile(run.reconstruct_ms, 0.5));
   if (a.skip_quality) return;
   std::printf("%-10s %12s %12s %12s %12s\n", "pose", "E/E_arap", "residual", "rms_to_arap",
               "folded");

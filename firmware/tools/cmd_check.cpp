@@ -11,8 +11,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "firmware/config/config.hpp"
 #include "firmware/config/validate.hpp"
@@ -30,7 +30,8 @@ void check_cache(const config::Character& c, const config::CharacterCheck& check
   const std::string bake = fmt::format("mimic bake {} -o {}", c.mesh.string(), c.cache.string());
   if (!std::filesystem::is_regular_file(c.cache, ec)) {
     diag.error(c.cache_where, fmt::format("cache {} does not exist (expected a baked cache: run "
-                                          "`{}`)", c.cache.string(), bake));
+                                          "`{}`)",
+                                          c.cache.string(), bake));
     return;
   }
   if (!checked.mesh) return;  // the mesh problem is reported already; freshness needs the mesh
@@ -39,9 +40,10 @@ void check_cache(const config::Character& c, const config::CharacterCheck& check
     options.source_mesh = c.mesh;
     const auto cache = deform::CharacterCache::open(c.cache, options);
     if (cache.vertex_count() != checked.mesh->vertex_count())
-      diag.error(c.cache_where, fmt::format("cache has {} vertices but the mesh {} (expected a "
-                                            "cache of this mesh: run `{}`)", cache.vertex_count(),
-                                            checked.mesh->vertex_count(), bake));
+      diag.error(c.cache_where,
+                 fmt::format("cache has {} vertices but the mesh {} (expected a "
+                             "cache of this mesh: run `{}`)",
+                             cache.vertex_count(), checked.mesh->vertex_count(), bake));
   } catch (const Error& e) {
     diag.error(c.cache_where, fmt::format("cache unusable: {} (run `{}`)", e.what(), bake));
   }
@@ -62,7 +64,9 @@ struct CheckArgs {
 
 namespace fs = std::filesystem;
 
-fs::path normal(const fs::path& p) { return fs::absolute(p).lexically_normal(); }
+fs::path normal(const fs::path& p) {
+  return fs::absolute(p).lexically_normal();
+}
 
 // The character files that list `preset` among their presets: in the preset's folder and in
 // ../characters (the layout of configs/).
@@ -120,7 +124,8 @@ void run_check(const CheckArgs& args) {
     case config::ConfigKind::character: {
       const auto c = config::read_character(args.config, options, diag);
       std::vector<config::Preset> list;
-      for (const auto& file : c.presets) list.push_back(config::read_preset(file, c, options, diag));
+      for (const auto& file : c.presets)
+        list.push_back(config::read_preset(file, c, options, diag));
       check_character_fully(c, list, diag);
       characters = 1;
       presets = static_cast<int>(list.size());
@@ -156,7 +161,8 @@ void run_check(const CheckArgs& args) {
 void register_check(CLI::App& app) {
   auto args = std::make_shared<CheckArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "check", "Validate an appliance or character config (files, regions, caches); exit 0 if all is well");
+      "check",
+      "Validate an appliance or character config (files, regions, caches); exit 0 if all is well");
   cmd->add_option("config", args->config, "Appliance config (mimic.toml) or a character file")
       ->required();
   cmd->add_option("--character", args->character,

@@ -22,10 +22,11 @@ struct MeshArgs {
 
 void run_check(const MeshArgs& a) {
   const geometry::ImportResult r = geometry::import_mesh(a.input);
-  log::info("{}: {} vertices, {} triangles, bbox diagonal {:.4g}; welded {}, dropped {} collapsed "
-            "faces and {} unused vertices; ready to bake",
-            a.input, r.mesh.vertex_count(), r.mesh.face_count(), geometry::bbox_diagonal(r.mesh.V),
-            r.clean.welded, r.clean.degenerate_faces, r.clean.unreferenced);
+  log::info(
+      "{}: {} vertices, {} triangles, bbox diagonal {:.4g}; welded {}, dropped {} collapsed "
+      "faces and {} unused vertices; ready to bake",
+      a.input, r.mesh.vertex_count(), r.mesh.face_count(), geometry::bbox_diagonal(r.mesh.V),
+      r.clean.welded, r.clean.degenerate_faces, r.clean.unreferenced);
 }
 
 void run_subdivide(const MeshArgs& a) {
@@ -42,7 +43,8 @@ void register_mesh(CLI::App& app) {
   auto args = std::make_shared<MeshArgs>();
   CLI::App* cmd = app.add_subcommand("mesh", "Check or subdivide a mesh");
   cmd->require_subcommand(1);
-  CLI::App* check = cmd->add_subcommand("check", "Import a mesh and report what the bake would refuse");
+  CLI::App* check =
+      cmd->add_subcommand("check", "Import a mesh and report what the bake would refuse");
   check->add_option("mesh", args->input, "Mesh file")->required();
   check->callback([args] { run_check(*args); });
   CLI::App* sub = cmd->add_subcommand("subdivide", "Loop-subdivide a mesh and write it as OFF");

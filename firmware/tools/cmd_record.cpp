@@ -12,8 +12,11 @@
 namespace mimic::tools {
 namespace {
 
-std::atomic<bool> g_interrupted{false};  // set by SIGINT: the one signal-handler flag of this command
-extern "C" void on_interrupt(int) { g_interrupted = true; }
+std::atomic<bool> g_interrupted{
+    false};  // set by SIGINT: the one signal-handler flag of this command
+extern "C" void on_interrupt(int) {
+  g_interrupted = true;
+}
 
 struct RecordArgs {
   std::string dir;
@@ -44,11 +47,15 @@ void run_record(const RecordArgs& a) {
 
 void register_record(CLI::App& app) {
   auto args = std::make_shared<RecordArgs>();
-  CLI::App* cmd = app.add_subcommand("record", "Record the Kinect's depth stream as a fakenect dump");
-  cmd->add_option("DIR", args->dir, "Output folder (INDEX.txt, d-*.pgm, a-*.dump, r-*.ppm)")->required();
-  cmd->add_option("--frames", args->frames, "Stop after N depth frames (default: until Ctrl-C or the device is lost)");
+  CLI::App* cmd =
+      app.add_subcommand("record", "Record the Kinect's depth stream as a fakenect dump");
+  cmd->add_option("DIR", args->dir, "Output folder (INDEX.txt, d-*.pgm, a-*.dump, r-*.ppm)")
+      ->required();
+  cmd->add_option("--frames", args->frames,
+                  "Stop after N depth frames (default: until Ctrl-C or the device is lost)");
   cmd->add_flag("--rgb", args->rgb, "Also record RGB frames (r-*.ppm)");
-  cmd->add_option("--serial", args->serial, "Camera serial of the Kinect to use when several are attached");
+  cmd->add_option("--serial", args->serial,
+                  "Camera serial of the Kinect to use when several are attached");
   cmd->add_flag("--force", args->force, "Replace a dump already in DIR");
   cmd->callback([args] { run_record(*args); });
 }

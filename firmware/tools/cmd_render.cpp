@@ -5,9 +5,10 @@
 //
 // Without --truth: the rest pose, one PNG. With --truth (the truth.csv of `mimic simulate`): every
 // frame's 20 joints go the way they will in mimicd: the joint filter (Eq. 4), the preset's mapping
-// (Eq. 5-7), the reduced solver (Eq. 8-9), X = W R on the GPU; one PNG a frame, DIR/frame_NNNNN.png.
-#include <cmath>
+// (Eq. 5-7), the reduced solver (Eq. 8-9), X = W R on the GPU; one PNG a frame,
+// DIR/frame_NNNNN.png.
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -16,8 +17,8 @@
 #include <string_view>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
@@ -65,7 +66,8 @@ Size parse_size(const std::string& text) {
   if (std::sscanf(text.c_str(), "%d%c%d%c", &s.width, &x, &s.height, &rest) != 3 || x != 'x' ||
       s.width < 1 || s.height < 1 || s.width > 16384 || s.height > 16384)
     throw error_at("--size", fmt::format("'{}' is not WIDTHxHEIGHT (e.g. 1280x720, each side "
-                                         "1 .. 16384)", text));
+                                         "1 .. 16384)",
+                                         text));
   return s;
 }
 
@@ -135,14 +137,16 @@ std::vector<TruthFrame> read_truth(const std::filesystem::path& path) {
     TruthFrame f;
     std::uint64_t timestamp = 0;
     if (!parse_number(fields[0], f.frame) || f.frame < 0)
-      throw error_at(where + ": frame", fmt::format("expected a frame number >= 0, found '{}'",
-                                                    fields[0]));
+      throw error_at(where + ": frame",
+                     fmt::format("expected a frame number >= 0, found '{}'", fields[0]));
     if (!frames.empty() && f.frame <= frames.back().frame)
       throw error_at(where + ": frame", fmt::format("frame {} does not follow frame {}: frames "
-                                                    "must increase", f.frame, frames.back().frame));
+                                                    "must increase",
+                                                    f.frame, frames.back().frame));
     if (!parse_number(fields[1], timestamp))
       throw error_at(where + ": timestamp", fmt::format("expected an unsigned device timestamp, "
-                                                        "found '{}'", fields[1]));
+                                                        "found '{}'",
+                                                        fields[1]));
     f.skeleton.timestamp_us = static_cast<std::uint64_t>(std::llround(f.frame * 1e6 / kTruthFps));
     f.skeleton.tracked = true;
     for (int j = 0; j < kJointCount; ++j) {
@@ -150,9 +154,9 @@ std::vector<TruthFrame> read_truth(const std::filesystem::path& path) {
         const std::string_view field = fields[static_cast<std::size_t>(2 + 3 * j + c)];
         double value = 0;
         if (!parse_number(field, value) || !std::isfinite(value) || std::abs(value) > 1e5)
-          throw error_at(where + ": " + fmt::format("{}_{}", kJointNames[j], "xyz"[c]),
-                         fmt::format("expected a coordinate in mm (|value| <= 100000), found '{}'",
-                                     field));
+          throw error_at(
+              where + ": " + fmt::format("{}_{}", kJointNames[j], "xyz"[c]),
+              fmt::format("expected a coordinate in mm (|value| <= 100000), found '{}'", field));
         f.skeleton.position(j, c) = value;
       }
       f.skeleton.state[static_cast<std::size_t>(j)] = JointState::Tracked;
@@ -206,7 +210,8 @@ Output parse_output(const std::string& output) {
   const bool directory = output.ends_with('/') || std::filesystem::is_directory(path);
   if (!directory && path.extension() != ".png")
     throw error_at("-o", fmt::format("'{}' is neither a .png file nor a directory (end it with "
-                                     "'/')", output));
+                                     "'/')",
+                                     output));
   return Output{path, directory};
 }
 
@@ -249,7 +254,8 @@ void run_render(const RenderArgs& a) {
   if (!a.truth.empty()) {
     if (!output.directory)
       throw error_at("-o", fmt::format("--truth renders a sequence, one PNG a frame: give a "
-                                       "directory (DIR/), not '{}'", a.output));
+                                       "directory (DIR/), not '{}'",
+                                       a.output));
     truth = read_truth(a.truth);
   }
   Loaded loaded = load(a.character);
@@ -262,8 +268,9 @@ void run_render(const RenderArgs& a) {
       preset = config::load_preset_named(*loaded.config, a.preset);  // names real handles
     } else {
       if (loaded.config->presets.empty())
-        throw error_at(loaded.config->file.string(), "--truth needs a preset and the character "
-                                                     "lists none: give --preset");
+        throw error_at(loaded.config->file.string(),
+                       "--truth needs a preset and the character "
+                       "lists none: give --preset");
       preset = config::load_preset(loaded.config->presets.front(), *loaded.config);
     }
   }
@@ -273,8 +280,7 @@ void run_render(const RenderArgs& a) {
   options.blend = a.cpu ? render::BlendPath::cpu : render::BlendPath::gpu;
   options.samples = a.samples;
   render::Renderer renderer(surface, options);
-  renderer.set_character(render::Character{loaded.cache.skin(), loaded.cache.faces()},
-                         loaded.look);
+  renderer.set_character(render::Character{loaded.cache.skin(), loaded.cache.faces()}, loaded.look);
   std::vector<float> transforms = deform::identity_transforms(loaded.cache.transform_count());
   if (truth.empty()) {
     renderer.render(transforms);

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <string>
 
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 #include <Eigen/Geometry>
-#include <fmt/format.h>
 
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
@@ -39,10 +39,9 @@ const Vector3f kInk{0.02f, 0.02f, 0.03f};
 
 // A standing visitor in the SDK's joint order (mm; x the visitor's right, y up), for drawing.
 constexpr float kStick[kJointCount][2] = {
-    {0, 0},      {0, 110},      {0, 440},      {0, 620},     {-170, 400}, {-300, 180},
-    {-360, -20}, {-380, -100},  {170, 400},    {300, 180},   {360, -20},  {380, -100},
-    {-95, -40},  {-115, -450},  {-125, -850},  {-165, -910}, {95, -40},   {115, -450},
-    {125, -850}, {165, -910}};
+    {0, 0},       {0, 110},     {0, 440},   {0, 620},    {-170, 400}, {-300, 180}, {-360, -20},
+    {-380, -100}, {170, 400},   {300, 180}, {360, -20},  {380, -100}, {-95, -40},  {-115, -450},
+    {-125, -850}, {-165, -910}, {95, -40},  {115, -450}, {125, -850}, {165, -910}};
 
 std::string scale_text(const Eigen::Vector3d& s) {
   if (s.x() == s.y() && s.y() == s.z()) return fmt::format("x{:g}", s.x());
@@ -90,7 +89,8 @@ void draw_mesh(Canvas& canvas, const geometry::TriMesh& mesh, const Projection& 
     b.y() = -b.y();
     const Vector3f n = a.cross(b).normalized();
     const float shade = 0.30f + 0.70f * std::abs(n.dot(light));
-    for (int k = 0; k < 3; ++k) col[k] = shade * vertex_colour[static_cast<std::size_t>(mesh.F(f, k))];
+    for (int k = 0; k < 3; ++k)
+      col[k] = shade * vertex_colour[static_cast<std::size_t>(mesh.F(f, k))];
     draw_triangle(canvas, p, col);
   }
 }
@@ -106,7 +106,8 @@ struct Placed {
 };
 
 Vector2f label_size(const std::string& text, int scale) {
-  return {static_cast<float>(text_width(text, scale) + 4), static_cast<float>(text_height(scale) + 2)};
+  return {static_cast<float>(text_width(text, scale) + 4),
+          static_cast<float>(text_height(scale) + 2)};
 }
 
 // Where a label of `size` wanted at `at` goes: inside the canvas, moved up or down by whole lines
@@ -119,7 +120,8 @@ Vector2f place(const Canvas& canvas, Placed& placed, const Vector2f& at, const V
   };
   Vector2f out = clamped(at);
   for (int step = 1; step <= 12 && !placed.free({out, out + size}); ++step) {
-    const float dy = (step % 2 ? 1.0f : -1.0f) * static_cast<float>((step + 1) / 2) * (size.y() + 2);
+    const float dy =
+        (step % 2 ? 1.0f : -1.0f) * static_cast<float>((step + 1) / 2) * (size.y() + 2);
     out = clamped(at + Vector2f(0, dy));
   }
   placed.boxes.emplace_back(out, out + size);
@@ -180,10 +182,11 @@ void run_sheet(const SheetOptions& o) {
     const auto& name = character.handles[h].name;
     bool mapped = false;
     for (const auto& m : preset.mappings) mapped = mapped || m.handle == name;
-    handle_text[h] = character.handles[h].anchor || preset.anchors_handle(name)
-                         ? name + " (anchor)"
-                         : mapped ? name : name + " (free)";
-    handle_label[h] = place(canvas, placed, {hp.x() + 8, hp.y() - 22}, label_size(handle_text[h], 2));
+    handle_text[h] = character.handles[h].anchor || preset.anchors_handle(name) ? name + " (anchor)"
+                     : mapped                                                   ? name
+                                                                                : name + " (free)";
+    handle_label[h] =
+        place(canvas, placed, {hp.x() + 8, hp.y() - 22}, label_size(handle_text[h], 2));
   }
 
   // Which joints drive something: lines from each to its handles, with mask and scale.
@@ -212,7 +215,9 @@ void run_sheet(const SheetOptions& o) {
     draw_disc(canvas, joint_px(k), u ? 7.0f : 5.0f, u ? kInk : Vector3f(0.55f, 0.55f, 0.6f));
     const bool left_side = sx * kStick[k][0] < 0;
     const std::string name(kJointNames[static_cast<std::size_t>(k)]);
-    Vector2f at = joint_px(k) + Vector2f(left_side ? -10.0f - static_cast<float>(text_width(name, 1)) : 10.0f, -4);
+    Vector2f at =
+        joint_px(k) +
+        Vector2f(left_side ? -10.0f - static_cast<float>(text_width(name, 1)) : 10.0f, -4);
     if (k == index(Joint::Head)) at = joint_px(k) + Vector2f(-18, -68 * fig_scale - 12);
     draw_text(canvas, at, name, u ? kInk : Vector3f(0.45f, 0.45f, 0.5f), 1);
   }
@@ -227,17 +232,19 @@ void run_sheet(const SheetOptions& o) {
   // Title and the preset's parameters.
   draw_text(canvas, {20, 16}, fmt::format("{} / {}", character.name, preset.name), kInk, 3);
   const auto& f = preset.filter;
-  draw_text(canvas, {20, 48},
-            fmt::format("{}   mirror: {}   reference: {}   filter beta {:g} gamma {:g} jitter {:g} "
-                        "mm  max dev {:g} mm", preset.description, preset.mirror ? "yes" : "no",
-                        preset.reference ? std::string(kJointNames[static_cast<std::size_t>(
-                                               index(*preset.reference))])
-                                         : std::string("none"),
-                        f.beta, f.gamma, f.jitter_radius, f.max_deviation),
-            {0.25f, 0.25f, 0.3f}, 1);
+  draw_text(
+      canvas, {20, 48},
+      fmt::format("{}   mirror: {}   reference: {}   filter beta {:g} gamma {:g} jitter {:g} "
+                  "mm  max dev {:g} mm",
+                  preset.description, preset.mirror ? "yes" : "no",
+                  preset.reference
+                      ? std::string(kJointNames[static_cast<std::size_t>(index(*preset.reference))])
+                      : std::string("none"),
+                  f.beta, f.gamma, f.jitter_radius, f.max_deviation),
+      {0.25f, 0.25f, 0.3f}, 1);
   draw_text(canvas, {0.62f * W, H - 24},
-            preset.mirror ? "visitor as seen in a mirror" : "visitor facing you", {0.3f, 0.3f, 0.35f},
-            2);
+            preset.mirror ? "visitor as seen in a mirror" : "visitor facing you",
+            {0.3f, 0.3f, 0.35f}, 2);
   write_png(o.output, canvas);
   log::info("sheet: wrote {} ({} by {})", o.output, o.width, o.height);
 }

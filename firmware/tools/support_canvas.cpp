@@ -58,14 +58,15 @@ constexpr int kGlyphRows = 9;     // 8 rows + 1 of line spacing
 void blend(Canvas& c, int x, int y, const Eigen::Vector3f& colour, float alpha) {
   if (x < 0 || y < 0 || x >= c.width || y >= c.height) return;
   float* px = &c.rgb[(static_cast<std::size_t>(y) * static_cast<std::size_t>(c.width) +
-                      static_cast<std::size_t>(x)) * 3];
+                      static_cast<std::size_t>(x)) *
+                     3];
   for (int k = 0; k < 3; ++k) px[k] = px[k] * (1 - alpha) + colour[k] * alpha;
 }
 
 std::uint8_t to_srgb8(float linear) {
   linear = std::clamp(linear, 0.0f, 1.0f);
-  const float s = linear <= 0.0031308f ? 12.92f * linear
-                                       : 1.055f * std::pow(linear, 1 / 2.4f) - 0.055f;
+  const float s =
+      linear <= 0.0031308f ? 12.92f * linear : 1.055f * std::pow(linear, 1 / 2.4f) - 0.055f;
   return static_cast<std::uint8_t>(std::lround(s * 255));
 }
 
@@ -73,8 +74,8 @@ std::uint8_t to_srgb8(float linear) {
 
 Canvas make_canvas(int width, int height, const Eigen::Vector3f& background) {
   if (width <= 0 || height <= 0 || width > 16384 || height > 16384)
-    throw Error(fmt::format("canvas size {} by {} is out of range (expected 1..16384)", width,
-                            height));
+    throw Error(
+        fmt::format("canvas size {} by {} is out of range (expected 1..16384)", width, height));
   Canvas c;
   c.width = width;
   c.height = height;
@@ -87,15 +88,17 @@ Canvas make_canvas(int width, int height, const Eigen::Vector3f& background) {
 }
 
 void draw_triangle(Canvas& c, const Eigen::Vector3f p[3], const Eigen::Vector3f colour[3]) {
-  const float area = (p[1].x() - p[0].x()) * (p[2].y() - p[0].y()) -
-                     (p[2].x() - p[0].x()) * (p[1].y() - p[0].y());
+  const float area =
+      (p[1].x() - p[0].x()) * (p[2].y() - p[0].y()) - (p[2].x() - p[0].x()) * (p[1].y() - p[0].y());
   if (std::abs(area) < 1e-12f) return;
-  const int x0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
-  const int x1 = std::min(c.width - 1,
-                          static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
-  const int y0 = std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
-  const int y1 = std::min(c.height - 1,
-                          static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
+  const int x0 =
+      std::max(0, static_cast<int>(std::floor(std::min({p[0].x(), p[1].x(), p[2].x()}))));
+  const int x1 =
+      std::min(c.width - 1, static_cast<int>(std::ceil(std::max({p[0].x(), p[1].x(), p[2].x()}))));
+  const int y0 =
+      std::max(0, static_cast<int>(std::floor(std::min({p[0].y(), p[1].y(), p[2].y()}))));
+  const int y1 =
+      std::min(c.height - 1, static_cast<int>(std::ceil(std::max({p[0].y(), p[1].y(), p[2].y()}))));
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       const float px = static_cast<float>(x) + 0.5f, py = static_cast<float>(y) + 0.5f;
@@ -123,8 +126,10 @@ void draw_line(Canvas& c, const Eigen::Vector2f& a, const Eigen::Vector2f& b,
   const Eigen::Vector2f ab = b - a;
   const float len2 = std::max(ab.squaredNorm(), 1e-12f);
   const float half = 0.5f * width;
-  for (int y = std::max(0, static_cast<int>(lo.y())); y <= std::min(c.height - 1, static_cast<int>(hi.y())); ++y) {
-    for (int x = std::max(0, static_cast<int>(lo.x())); x <= std::min(c.width - 1, static_cast<int>(hi.x())); ++x) {
+  for (int y = std::max(0, static_cast<int>(lo.y()));
+       y <= std::min(c.height - 1, static_cast<int>(hi.y())); ++y) {
+    for (int x = std::max(0, static_cast<int>(lo.x()));
+         x <= std::min(c.width - 1, static_cast<int>(hi.x())); ++x) {
       const Eigen::Vector2f q(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
       const float t = std::clamp((q - a).dot(ab) / len2, 0.0f, 1.0f);
       const float dist = (a + t * ab - q).norm();
@@ -136,10 +141,13 @@ void draw_line(Canvas& c, const Eigen::Vector2f& a, const Eigen::Vector2f& b,
 
 void draw_disc(Canvas& c, const Eigen::Vector2f& centre, float radius,
                const Eigen::Vector3f& colour) {
-  for (int y = static_cast<int>(centre.y() - radius - 1); y <= static_cast<int>(centre.y() + radius + 1); ++y)
-    for (int x = static_cast<int>(centre.x() - radius - 1); x <= static_cast<int>(centre.x() + radius + 1); ++x) {
-      const float d = (Eigen::Vector2f(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f) -
-                       centre).norm();
+  for (int y = static_cast<int>(centre.y() - radius - 1);
+       y <= static_cast<int>(centre.y() + radius + 1); ++y)
+    for (int x = static_cast<int>(centre.x() - radius - 1);
+         x <= static_cast<int>(centre.x() + radius + 1); ++x) {
+      const float d =
+          (Eigen::Vector2f(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f) - centre)
+              .norm();
       const float alpha = std::clamp(radius + 0.5f - d, 0.0f, 1.0f);
       if (alpha > 0) blend(c, x, y, colour, alpha);
     }
@@ -171,7 +179,9 @@ void draw_text(Canvas& c, const Eigen::Vector2f& top_left, std::string_view text
 int text_width(std::string_view text, int scale) {
   return static_cast<int>(text.size()) * kGlyphAdvance * scale;
 }
-int text_height(int scale) { return kGlyphRows * scale; }
+int text_height(int scale) {
+  return kGlyphRows * scale;
+}
 
 void write_png(const std::filesystem::path& path, const Canvas& canvas) {
   std::vector<std::uint8_t> rows(canvas.rgb.size());
@@ -188,8 +198,8 @@ void write_png(const std::filesystem::path& path, const Canvas& canvas) {
     }
     png_init_io(png, file);
     png_set_IHDR(png, info, static_cast<png_uint_32>(canvas.width),
-                 static_cast<png_uint_32>(canvas.height), 8, PNG_COLOR_TYPE_RGB,
-                 PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+                 static_cast<png_uint_32>(canvas.height), 8, PNG_COLOR_TYPE_RGB, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
     png_write_info(png, info);
     for (int y = 0; y < canvas.height; ++y)
       png_write_row(png, rows.data() + static_cast<std::size_t>(y) *

@@ -5,8 +5,8 @@
 #include <unistd.h>
 
 #include <cerrno>
-#include <cstdlib>
 #include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <utility>
 #include <vector>
@@ -51,7 +51,9 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kProbeInterval = std::chrono::seconds(1);
 constexpr int kFlipTimeoutMs = 1000;
 
-std::string errno_text(int code) { return std::strerror(code); }
+std::string errno_text(int code) {
+  return std::strerror(code);
+}
 
 // RAII for the libdrm allocations.
 struct DrmFree {
@@ -98,11 +100,11 @@ Fd open_card(const std::string& device) {
     if (fd.get() < 0)
       throw error_at(device, fmt::format("cannot open the DRM card: {} (is the GPU's KMS driver "
                                          "loaded, e.g. vc4 on a Raspberry Pi, and is the user in "
-                                         "the 'video' group?)", errno_text(errno)));
+                                         "the 'video' group?)",
+                                         errno_text(errno)));
     DrmPtr<drmModeRes> resources(drmModeGetResources(fd.get()));
     if (!resources)
-      throw error_at(device, fmt::format("not a KMS (mode-setting) device: {}",
-                                         errno_text(errno)));
+      throw error_at(device, fmt::format("not a KMS (mode-setting) device: {}", errno_text(errno)));
     return fd;
   }
   drmDevicePtr devices[64] = {};
@@ -145,8 +147,8 @@ std::uint32_t framebuffer_of(gbm_bo* bo) {
   const std::uint32_t strides[4] = {gbm_bo_get_stride(bo), 0, 0, 0};
   const std::uint32_t offsets[4] = {0, 0, 0, 0};
   std::uint32_t fb = 0;
-  if (drmModeAddFB2(fd, gbm_bo_get_width(bo), gbm_bo_get_height(bo), gbm_bo_get_format(bo),
-                    handles, strides, offsets, &fb, 0) != 0)
+  if (drmModeAddFB2(fd, gbm_bo_get_width(bo), gbm_bo_get_height(bo), gbm_bo_get_format(bo), handles,
+                    strides, offsets, &fb, 0) != 0)
     return 0;
   gbm_bo_set_user_data(bo, reinterpret_cast<void*>(static_cast<std::uintptr_t>(fb)),
                        destroy_framebuffer);
@@ -211,8 +213,8 @@ struct KmsSurface::State {
     if (!resources) {
       const int code = errno;
       if (code == ENODEV || code == ENOENT)
-        throw render::SurfaceLost(fmt::format("{}: the DRM card is gone ({})", device,
-                                              errno_text(code)));
+        throw render::SurfaceLost(
+            fmt::format("{}: the DRM card is gone ({})", device, errno_text(code)));
       log::warn("display: {}: cannot read the KMS resources: {}", device, errno_text(code));
       return false;
     }
@@ -234,8 +236,8 @@ struct KmsSurface::State {
         log::warn("display: {} is connected but has {}", name, chosen < 0 ? "no mode" : "no CRTC");
         continue;
       }
-      if (options.width > 0 && (modes[chosen].width != options.width ||
-                                modes[chosen].height != options.height))
+      if (options.width > 0 &&
+          (modes[chosen].width != options.width || modes[chosen].height != options.height))
         log::warn("display: {} offers no {}x{} mode, using {}x{}", name, options.width,
                   options.height, modes[chosen].width, modes[chosen].height);
       open_output(connector->connector_id, crtc, connector->modes[chosen], name);
@@ -257,13 +259,13 @@ struct KmsSurface::State {
     if (o.surface == nullptr)
       throw error_at(device, fmt::format("cannot create a {}x{} GBM scan-out surface for {}",
                                          mode.hdisplay, mode.vdisplay, name));
-    o.egl_surface = eglCreateWindowSurface(context.display(), context.config(),
-                                           reinterpret_cast<EGLNativeWindowType>(o.surface),
-                                           nullptr);
+    o.egl_surface =
+        eglCreateWindowSurface(context.display(), context.config(),
+                               reinterpret_cast<EGLNativeWindowType>(o.surface), nullptr);
     if (o.egl_surface == EGL_NO_SURFACE) {
       gbm_surface_destroy(o.surface);
-      throw error_at(device, egl_failure(fmt::format("cannot make an EGL window surface on {}",
-                                                     name)));
+      throw error_at(device,
+                     egl_failure(fmt::format("cannot make an EGL window surface on {}", name)));
     }
     log::info("display: {} {}x{}@{} on {}", name, mode.hdisplay, mode.vdisplay, mode.vrefresh,
               device);
@@ -331,8 +333,8 @@ KmsSurface::KmsSurface(const KmsOptions& options) : state_(std::make_unique<Stat
   s.context = create_gles3_context(display, EGL_WINDOW_BIT, GBM_FORMAT_XRGB8888,
                                    s.device + " (EGL on GBM)");
   const char* extensions = eglQueryString(display, EGL_EXTENSIONS);
-  s.surfaceless = extensions != nullptr &&
-                  std::strstr(extensions, "EGL_KHR_surfaceless_context") != nullptr;
+  s.surfaceless =
+      extensions != nullptr && std::strstr(extensions, "EGL_KHR_surfaceless_context") != nullptr;
   if (!s.probe()) {
     log::warn("display: no monitor connected to {}; waiting for one", s.device);
     s.next_probe = Clock::now() + kProbeInterval;

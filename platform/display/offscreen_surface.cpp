@@ -49,8 +49,7 @@ bool has_extension(EGLDisplay display, std::string_view name) {
   const char* list = eglQueryString(display, EGL_EXTENSIONS);
   if (list == nullptr) return false;
   std::string_view all(list);
-  for (std::size_t at = all.find(name); at != std::string_view::npos;
-       at = all.find(name, at + 1)) {
+  for (std::size_t at = all.find(name); at != std::string_view::npos; at = all.find(name, at + 1)) {
     const std::size_t end = at + name.size();
     if ((at == 0 || all[at - 1] == ' ') && (end == all.size() || all[end] == ' ')) return true;
   }
@@ -86,8 +85,8 @@ struct OffscreenSurface::State {
     GLint max_size = 0;
     glGetIntegerv(GL_MAX_RENDERBUFFER_SIZE, &max_size);
     if (w < 1 || h < 1 || w > max_size || h > max_size)
-      throw error_at(kWhere, fmt::format("size {}x{} out of range: each side must be 1 .. {}", w,
-                                         h, max_size));
+      throw error_at(kWhere, fmt::format("size {}x{} out of range: each side must be 1 .. {}", w, h,
+                                         max_size));
     release_framebuffer();
     glGenRenderbuffers(1, &colour);
     glBindRenderbuffer(GL_RENDERBUFFER, colour);
@@ -101,8 +100,8 @@ struct OffscreenSurface::State {
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
     const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
     if (status != GL_FRAMEBUFFER_COMPLETE)
-      throw error_at(kWhere, fmt::format("framebuffer {}x{} incomplete (status 0x{:04x})", w, h,
-                                         status));
+      throw error_at(kWhere,
+                     fmt::format("framebuffer {}x{} incomplete (status 0x{:04x})", w, h, status));
     width = w;
     height = h;
   }

@@ -31,12 +31,18 @@ struct DeviceDeleter {
 
 freenect_led_options to_freenect(capture::Led led) {
   switch (led) {
-    case capture::Led::off: return LED_OFF;
-    case capture::Led::green: return LED_GREEN;
-    case capture::Led::red: return LED_RED;
-    case capture::Led::yellow: return LED_YELLOW;
-    case capture::Led::blink_green: return LED_BLINK_GREEN;
-    case capture::Led::blink_red_yellow: return LED_BLINK_RED_YELLOW;
+    case capture::Led::off:
+      return LED_OFF;
+    case capture::Led::green:
+      return LED_GREEN;
+    case capture::Led::red:
+      return LED_RED;
+    case capture::Led::yellow:
+      return LED_YELLOW;
+    case capture::Led::blink_green:
+      return LED_BLINK_GREEN;
+    case capture::Led::blink_red_yellow:
+      return LED_BLINK_RED_YELLOW;
   }
   return LED_GREEN;
 }
@@ -47,7 +53,8 @@ std::vector<std::string> list_serials(freenect_context* ctx) {
   if (!freenect_list_device_attributes || !freenect_free_device_attributes) return serials;
   freenect_device_attributes* list = nullptr;
   if (freenect_list_device_attributes(ctx, &list) < 0) return serials;
-  for (auto* a = list; a; a = a->next) serials.emplace_back(a->camera_serial ? a->camera_serial : "");
+  for (auto* a = list; a; a = a->next)
+    serials.emplace_back(a->camera_serial ? a->camera_serial : "");
   freenect_free_device_attributes(list);
   return serials;
 }
@@ -133,8 +140,8 @@ bool KinectSource::try_open(std::string& why) {
   }
   d->ctx.reset(ctx);
   freenect_set_log_level(ctx, FREENECT_LOG_WARNING);
-  freenect_select_subdevices(ctx, static_cast<freenect_device_flags>(FREENECT_DEVICE_MOTOR |
-                                                                     FREENECT_DEVICE_CAMERA));
+  freenect_select_subdevices(
+      ctx, static_cast<freenect_device_flags>(FREENECT_DEVICE_MOTOR | FREENECT_DEVICE_CAMERA));
   const int count = freenect_num_devices(ctx);
   if (count <= 0) {
     why = "no Kinect attached";
@@ -150,7 +157,8 @@ bool KinectSource::try_open(std::string& why) {
   const int rc = serial.empty() ? freenect_open_device(ctx, &dev, 0)
                                 : freenect_open_device_by_camera_serial(ctx, &dev, serial.c_str());
   if (rc < 0 || !dev) {
-    why = serial.empty() ? "cannot open the Kinect" : "cannot open the Kinect with serial " + serial;
+    why =
+        serial.empty() ? "cannot open the Kinect" : "cannot open the Kinect with serial " + serial;
     return false;
   }
   d->dev.reset(dev);
@@ -158,8 +166,8 @@ bool KinectSource::try_open(std::string& why) {
   freenect_set_depth_callback(dev, [](freenect_device* dv, void* data, std::uint32_t ts) {
     static_cast<KinectSource*>(freenect_get_user(dv))->on_depth(data, ts);
   });
-  if (freenect_set_depth_mode(dev, freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM,
-                                                            FREENECT_DEPTH_11BIT)) < 0 ||
+  if (freenect_set_depth_mode(
+          dev, freenect_find_depth_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_DEPTH_11BIT)) < 0 ||
       freenect_start_depth(dev) < 0) {
     why = "cannot start the 11-bit depth stream";
     return false;
@@ -169,8 +177,8 @@ bool KinectSource::try_open(std::string& why) {
     freenect_set_video_callback(dev, [](freenect_device* dv, void* data, std::uint32_t) {
       static_cast<KinectSource*>(freenect_get_user(dv))->on_video(data);
     });
-    if (freenect_set_video_mode(dev, freenect_find_video_mode(FREENECT_RESOLUTION_MEDIUM,
-                                                              FREENECT_VIDEO_RGB)) < 0 ||
+    if (freenect_set_video_mode(
+            dev, freenect_find_video_mode(FREENECT_RESOLUTION_MEDIUM, FREENECT_VIDEO_RGB)) < 0 ||
         freenect_start_video(dev) < 0) {
       why = "cannot start the RGB stream";
       return false;
@@ -236,8 +244,10 @@ void KinectSource::on_video(const void* data) {
 void KinectSource::run() {
   UsbHotplug hotplug([this](bool arrived) {
     std::lock_guard lock(mutex_);
-    if (arrived) arrived_ = true;
-    else if (device_) stop_streaming_reason_ = "USB device left";
+    if (arrived)
+      arrived_ = true;
+    else if (device_)
+      stop_streaming_reason_ = "USB device left";
   });
   auto report_lost = [&](const std::string& why) {
     device_.reset();

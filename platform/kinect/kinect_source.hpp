@@ -27,8 +27,8 @@
 namespace mimic::kinect {
 
 struct KinectOptions {
-  std::string serial;   // camera serial; empty: the first device
-  bool rgb = false;     // also stream RGB (attached to the next depth frame)
+  std::string serial;  // camera serial; empty: the first device
+  bool rgb = false;    // also stream RGB (attached to the next depth frame)
   std::chrono::milliseconds reopen_interval{1000};
   std::chrono::milliseconds stall_timeout{2000};  // streaming but no frame this long: lost
   std::size_t queue_frames = 8;  // frames kept when the consumer is slow (oldest dropped)
@@ -58,12 +58,12 @@ class KinectSource final : public capture::DepthSource {
 
   KinectOptions options_;
   mutable std::mutex mutex_;
-  std::condition_variable ready_;    // events queued
-  std::condition_variable wake_;     // stop or hot-plug arrival
+  std::condition_variable ready_;  // events queued
+  std::condition_variable wake_;   // stop or hot-plug arrival
   std::deque<capture::SourceEvent> queue_;
   std::size_t dropped_ = 0;
   bool stop_ = false;
-  bool arrived_ = false;             // a hot-plug arrival since the last open attempt
+  bool arrived_ = false;               // a hot-plug arrival since the last open attempt
   std::string stop_streaming_reason_;  // set by a hot-plug departure
   std::optional<capture::Led> led_request_;
   capture::Led led_ = capture::Led::green;
@@ -72,7 +72,7 @@ class KinectSource final : public capture::DepthSource {
   // Event-thread state.
   std::unique_ptr<Device> device_;
   bool lost_reported_ = false;
-  bool streaming_ = false;           // a frame arrived since the last open
+  bool streaming_ = false;  // a frame arrived since the last open
   std::chrono::steady_clock::time_point last_frame_;
   capture::DeviceClock clock_;
   std::uint64_t sequence_ = 0;

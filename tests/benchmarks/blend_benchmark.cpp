@@ -13,7 +13,8 @@ namespace {
 
 void BM_BlendVertices(benchmark::State& state) {
   const std::string name = state.range(0) ? "armadillo-fine" : "armadillo";
-  const auto path = std::filesystem::temp_directory_path() / ("mimic-bench-blend-" + name + ".mimic");
+  const auto path =
+      std::filesystem::temp_directory_path() / ("mimic-bench-blend-" + name + ".mimic");
   mimic::deform::bake(mimic::bench::sample_mesh(name), {}, 0, path);
   const auto cache = mimic::deform::CharacterCache::open(path);
   const mimic::deform::BlendSkin skin = cache.skin();

@@ -30,7 +30,8 @@ std::vector<Skeleton> sequence(int frames) {
       for (int c = 0; c < 3; ++c) s.position(k, c) += jitter(rng);
       s.state[static_cast<std::size_t>(k)] = JointState::Tracked;
     }
-    if (f % 40 < 5) s.state[static_cast<std::size_t>(index(Joint::HandRight))] = JointState::NotTracked;
+    if (f % 40 < 5)
+      s.state[static_cast<std::size_t>(index(Joint::HandRight))] = JointState::NotTracked;
     out.push_back(s);
   }
   return out;

@@ -42,8 +42,8 @@ const mimic::deform::CharacterCache& cache_of(const std::string& name) {
     const auto path =
         std::filesystem::temp_directory_path() / ("mimic-bench-render-" + name + ".mimic");
     mimic::deform::bake(mimic::bench::sample_mesh(name), {}, 0, path);
-    slot = std::make_unique<mimic::deform::CharacterCache>(
-        mimic::deform::CharacterCache::open(path));
+    slot =
+        std::make_unique<mimic::deform::CharacterCache>(mimic::deform::CharacterCache::open(path));
   }
   return *slot;
 }

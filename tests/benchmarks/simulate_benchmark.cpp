@@ -39,7 +39,8 @@ void BM_SimulateAndWriteDump(benchmark::State& state) {
   mimic::simulate::SceneOptions o;
   o.clutter = true;
   mimic::simulate::KinectSimulator sim(clip, man(), o);
-  const fs::path dir = fs::temp_directory_path() / ("mimic-bench-simulate-" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("mimic-bench-simulate-" + std::to_string(::getpid()));
   constexpr int kFrames = 30;
   for (auto _ : state) mimic::simulate::write_simulation(sim, dir, kFrames, true);
   fs::remove_all(dir);

@@ -58,17 +58,29 @@ const deform::CharacterCache& loaded(int mesh) {
 
 void BM_PaperSolverData(benchmark::State& state) {
   const Baked& b = baked(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(deform::paper_solver_data(b.mesh, b.space).A0.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(deform::paper_solver_data(b.mesh, b.space).A0.data());
   state.SetLabel(kMeshes[state.range(0)]);
 }
-BENCHMARK(BM_PaperSolverData)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_PaperSolverData)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 void BM_ArapSolverData(benchmark::State& state) {
   const Baked& b = baked(static_cast<int>(state.range(0)));
-  for (auto _ : state) benchmark::DoNotOptimize(deform::arap_solver_data(b.mesh, b.space).A0.data());
+  for (auto _ : state)
+    benchmark::DoNotOptimize(deform::arap_solver_data(b.mesh, b.space).A0.data());
   state.SetLabel(kMeshes[state.range(0)]);
 }
-BENCHMARK(BM_ArapSolverData)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->MeasureProcessCPUTime()->UseRealTime();
+BENCHMARK(BM_ArapSolverData)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime();
 
 // The arap solver's rotation clusters alone (48 farthest-point samples, geodesic Voronoi).
 void BM_RotationClusters(benchmark::State& state) {
@@ -92,10 +104,12 @@ void BM_Solve(benchmark::State& state) {
   const deform::Targets rest = deform::handle_centroids(mesh.V, handles);
   const auto s = deform::make_solver(solver, cache);
   s->set_handles(handles);
-  std::vector<float> T(static_cast<std::size_t>(cache.transform_count()) * deform::kTransformFloats);
+  std::vector<float> T(static_cast<std::size_t>(cache.transform_count()) *
+                       deform::kTransformFloats);
   constexpr int kFrames = 64;
   std::vector<deform::Targets> path;
-  for (int f = 0; f < kFrames; ++f) path.push_back(deform::scripted_targets(rest, poses, f, kFrames));
+  for (int f = 0; f < kFrames; ++f)
+    path.push_back(deform::scripted_targets(rest, poses, f, kFrames));
   int f = 0;
   for (auto _ : state) {
     s->solve(path[static_cast<std::size_t>(f)], T);
@@ -105,9 +119,7 @@ void BM_Solve(benchmark::State& state) {
   state.counters["vertices"] = cache.vertex_count();
   state.SetLabel(std::string(solver) + " " + kMeshes[state.range(1)]);
 }
-BENCHMARK(BM_Solve)
-    ->ArgsProduct({{0, 1}, {0, 1}, {4, 12}})
-    ->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Solve)->ArgsProduct({{0, 1}, {0, 1}, {4, 12}})->Unit(benchmark::kMicrosecond);
 
 // A handle set change: set_handles (factorization of the reduced system). Args: solver, mesh.
 void BM_SetHandles(benchmark::State& state) {

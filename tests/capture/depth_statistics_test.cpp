@@ -20,8 +20,10 @@ std::vector<std::uint16_t> block_frame(int left, int right) {
   for (int v = 0; v < kDepthHeight; ++v)
     for (int u = 0; u < kDepthWidth; ++u) {
       auto& p = raw[v * kDepthWidth + u];
-      if (u >= 200 && u < 400) p = mm_to_disparity(1500);
-      else if ((u >= 200 - left && u < 200) || (u >= 400 && u < 400 + right)) p = kNoReading;
+      if (u >= 200 && u < 400)
+        p = mm_to_disparity(1500);
+      else if ((u >= 200 - left && u < 200) || (u >= 400 && u < 400 + right))
+        p = kNoReading;
     }
   return raw;
 }

@@ -30,7 +30,8 @@ class DumpTest : public ::testing::Test {
 
   std::vector<std::uint16_t> ramp(int seed) const {
     std::vector<std::uint16_t> raw(kDepthPixels);
-    for (int i = 0; i < kDepthPixels; ++i) raw[i] = static_cast<std::uint16_t>((i * 7 + seed) % 2048);
+    for (int i = 0; i < kDepthPixels; ++i)
+      raw[i] = static_cast<std::uint16_t>((i * 7 + seed) % 2048);
     return raw;
   }
   // A 3-frame dump with accelerometer files; returns the depth frames written.

@@ -26,8 +26,10 @@ TEST(SensorModel, QuantizationStepFollowsTheDisparityFormula) {
     const double formula = -kDisparityScale * (z / 1000.0) * (z / 1000.0) * 1000.0;
     EXPECT_NEAR(step, formula, 0.03 * formula) << "z " << z;
   }
-  EXPECT_NEAR(disparity_to_mm(mm_to_disparity(1000) + 1) - disparity_to_mm(mm_to_disparity(1000)), 3.1, 0.2);
-  EXPECT_NEAR(disparity_to_mm(mm_to_disparity(3000) + 1) - disparity_to_mm(mm_to_disparity(3000)), 28, 1.5);
+  EXPECT_NEAR(disparity_to_mm(mm_to_disparity(1000) + 1) - disparity_to_mm(mm_to_disparity(1000)),
+              3.1, 0.2);
+  EXPECT_NEAR(disparity_to_mm(mm_to_disparity(3000) + 1) - disparity_to_mm(mm_to_disparity(3000)),
+              28, 1.5);
 }
 
 TEST(SensorModel, TableMatchesTheFormula) {

@@ -26,7 +26,8 @@ TEST(CheckShippedConfigs, AllWellOnceBaked) {
     auto r = run_mimic("check " + quoted(character), env);
     EXPECT_EQ(r.status, 1) << "no cache yet: " << r.output;
     EXPECT_NE(r.output.find("does not exist (expected a baked cache"), std::string::npos);
-    r = run_mimic(fmt::format("bake {} -o {}", quoted(samples / "meshes" / (std::string(name) + ".off")),
+    r = run_mimic(fmt::format("bake {} -o {}",
+                              quoted(samples / "meshes" / (std::string(name) + ".off")),
                               quoted(caches / (std::string(name) + ".cache"))));
     ASSERT_EQ(r.status, 0) << "the bake refuses a shipped mesh: " << r.output;
     r = run_mimic("check " + quoted(character), env);

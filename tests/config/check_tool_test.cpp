@@ -18,9 +18,10 @@ const char* kCharacter =
     "[[handle]]\nname = \"plus\"\ncenter = [3, 0, 0]\nradius = 0.6\n"
     "[[handle]]\nname = \"minus\"\nauto = true\ncenter = [-3, 0, 0]\nradius = 0.6\n"
     "[[handle]]\nname = \"belly\"\ncenter = [0, -1, 0]\nradius = 0.4\nanchor = true\n";
-const char* kPreset = "name = \"p\"\n[[map]]\nhandle = \"plus\"\njoint = \"HandLeft\"\n"
-                      "[[map]]\nhandle = \"minus\"\njoints = [\"HandRight\", \"FootRight\"]\n"
-                      "axes = \"xy\"\n";
+const char* kPreset =
+    "name = \"p\"\n[[map]]\nhandle = \"plus\"\njoint = \"HandLeft\"\n"
+    "[[map]]\nhandle = \"minus\"\njoints = [\"HandRight\", \"FootRight\"]\n"
+    "axes = \"xy\"\n";
 
 class CheckTool : public ::testing::Test {
  protected:
@@ -31,7 +32,8 @@ class CheckTool : public ::testing::Test {
     write_text(dir_ / "p.toml", kPreset);
   }
   void bake() {
-    const auto r = run_mimic("bake " + quoted(dir_ / "blob.off") + " -o " + quoted(dir_ / "blob.cache"));
+    const auto r =
+        run_mimic("bake " + quoted(dir_ / "blob.off") + " -o " + quoted(dir_ / "blob.cache"));
     ASSERT_EQ(r.status, 0) << r.output;
   }
   RunResult check(const std::string& file) { return run_mimic("check " + quoted(dir_ / file)); }
@@ -79,8 +81,9 @@ TEST_F(CheckTool, StaleCache) {
 }
 
 TEST_F(CheckTool, CorruptCache) {
-  write_text(dir_ / "blob.cache", "not a cache at all, but long enough to hold a header ..........."
-                                  "................................................................");
+  write_text(dir_ / "blob.cache",
+             "not a cache at all, but long enough to hold a header ..........."
+             "................................................................");
   const auto r = check("blob.toml");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find(at("blob.toml", 3, 9) + "cache unusable: "), std::string::npos)
@@ -89,11 +92,12 @@ TEST_F(CheckTool, CorruptCache) {
 
 TEST_F(CheckTool, EveryProblemIsReported) {
   bake();
-  write_text(dir_ / "blob.toml",
-             std::string(kCharacter) + "[[handle]]\nname = \"near_plus\"\ncenter = [2.5, 0, 0]\n"
-                                       "radius = 0.6\n");
-  write_text(dir_ / "p.toml", std::string(kPreset) + "[[map]]\nhandle = \"near_plus\"\n"
-                                                     "joint = \"Hand\"\n[filter]\nbeta = 2\n");
+  write_text(dir_ / "blob.toml", std::string(kCharacter) +
+                                     "[[handle]]\nname = \"near_plus\"\ncenter = [2.5, 0, 0]\n"
+                                     "radius = 0.6\n");
+  write_text(dir_ / "p.toml", std::string(kPreset) +
+                                  "[[map]]\nhandle = \"near_plus\"\n"
+                                  "joint = \"Hand\"\n[filter]\nbeta = 2\n");
   const auto r = check("blob.toml");
   EXPECT_EQ(r.status, 1) << r.output;
   EXPECT_NE(r.output.find(at("p.toml", 11, 9) + "'joint': \"Hand\" is not a Kinect joint"),
@@ -113,9 +117,9 @@ TEST_F(CheckTool, PresetNobodyLists) {
   write_text(dir_ / "other" / "q.toml", kPreset);
   auto r = check("other/q.toml");
   EXPECT_EQ(r.status, 1) << r.output;
-  EXPECT_NE(r.output.find((dir_ / "other" / "q.toml").string() +
-                          ": no character file lists this preset"),
-            std::string::npos)
+  EXPECT_NE(
+      r.output.find((dir_ / "other" / "q.toml").string() + ": no character file lists this preset"),
+      std::string::npos)
       << r.output;
   r = run_mimic("check " + quoted(dir_ / "other" / "q.toml") + " --character " +
                 quoted(dir_ / "blob.toml"));

@@ -68,66 +68,84 @@ TEST_P(CharacterErrors, ReportsTheValueAtFault) {
 }
 
 const Case kCharacterCases[] = {
-    {"Unknown", "#whole\nname = \"blob\"\nmesh = \"m.off\"\ncache = \"c\"\nmsh = 1\n[[handle]]\n"
-                "name = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"Unknown",
+     "#whole\nname = \"blob\"\nmesh = \"m.off\"\ncache = \"c\"\nmsh = 1\n[[handle]]\n"
+     "name = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "5:7: unknown key 'msh' in a character file (expected one of: name, mesh, cache, color, "
      "presets, display, handle)"},
     {"Syntax", "#whole\nname = \"blob\nmesh = 1\n",
      "2:13: TOML syntax error: Error while parsing string: unescaped control characters other "
      "than TAB (U+0009) are explicitly prohibited"},
-    {"NoName", "#whole\nmesh = \"m.off\"\ncache = \"c\"\n[[handle]]\nname = \"a\"\n"
-               "center = [0, 0, 0]\nradius = 1\n",
+    {"NoName",
+     "#whole\nmesh = \"m.off\"\ncache = \"c\"\n[[handle]]\nname = \"a\"\n"
+     "center = [0, 0, 0]\nradius = 1\n",
      "1:1: a character file needs 'name' (a string)"},
-    {"NameNotString", "#whole\nname = 3\nmesh = \"m.off\"\ncache = \"c\"\n[[handle]]\n"
-                      "name = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"NameNotString",
+     "#whole\nname = 3\nmesh = \"m.off\"\ncache = \"c\"\n[[handle]]\n"
+     "name = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "2:8: 'name' must be a string"},
-    {"NoMesh", "#whole\nname = \"blob\"\ncache = \"c\"\n[[handle]]\nname = \"a\"\n"
-               "center = [0, 0, 0]\nradius = 1\n",
+    {"NoMesh",
+     "#whole\nname = \"blob\"\ncache = \"c\"\n[[handle]]\nname = \"a\"\n"
+     "center = [0, 0, 0]\nradius = 1\n",
      "1:1: a character file needs 'mesh' (a path)"},
-    {"EmptyPath", "#whole\nname = \"blob\"\nmesh = \"\"\ncache = \"c\"\n[[handle]]\nname = \"a\"\n"
-                  "center = [0, 0, 0]\nradius = 1\n",
+    {"EmptyPath",
+     "#whole\nname = \"blob\"\nmesh = \"\"\ncache = \"c\"\n[[handle]]\nname = \"a\"\n"
+     "center = [0, 0, 0]\nradius = 1\n",
      "3:8: 'mesh' must be a non-empty path string"},
-    {"UnknownVariable", "#whole\nname = \"blob\"\nmesh = \"${SAMPLES}/m.off\"\ncache = \"c\"\n"
-                        "[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"UnknownVariable",
+     "#whole\nname = \"blob\"\nmesh = \"${SAMPLES}/m.off\"\ncache = \"c\"\n"
+     "[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "3:8: 'mesh': unknown variable ${SAMPLES} (expected one of: MIMIC_CACHE, MIMIC_SAMPLES)"},
-    {"Unterminated", "#whole\nname = \"blob\"\nmesh = \"${MIMIC_SAMPLES/m.off\"\ncache = \"c\"\n"
-                     "[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"Unterminated",
+     "#whole\nname = \"blob\"\nmesh = \"${MIMIC_SAMPLES/m.off\"\ncache = \"c\"\n"
+     "[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "3:8: 'mesh': unterminated '${' in \"${MIMIC_SAMPLES/m.off\""},
     {"NoHandle", "#whole\nname = \"blob\"\nmesh = \"m.off\"\ncache = \"c\"\n",
      "0:0: a character needs at least one [[handle]] (name + region)"},
-    {"ColorRange", "color = [0.5, 2, 0.5]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"ColorRange",
+     "color = [0.5, 2, 0.5]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "4:15: 'color' is 2 (expected a number in [0, 1])"},
     {"ColorShape", "color = [0.5, 0.5]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "4:9: 'color' must be an array of 3 numbers [x, y, z]"},
-    {"ColorType", "color = [0.5, \"red\", 0.5]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                  "radius = 1\n",
+    {"ColorType",
+     "color = [0.5, \"red\", 0.5]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "4:15: 'color' must be a number in [0, 1]"},
-    {"PresetsNotArray", "presets = \"p.toml\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                        "radius = 1\n",
+    {"PresetsNotArray",
+     "presets = \"p.toml\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "4:11: 'presets' must be an array of strings"},
-    {"PresetsEntry", "presets = [\"p.toml\", 3]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                     "radius = 1\n",
+    {"PresetsEntry",
+     "presets = [\"p.toml\", 3]\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "4:22: each entry of 'presets' must be a string"},
     {"DisplayNotTable", "display = 3\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "4:11: 'display' must be a table [display]"},
-    {"DisplayUp", "[display]\nup = \"up\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"DisplayUp",
+     "[display]\nup = \"up\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "5:6: 'up' must be one of +x -x +y -y +z -z"},
-    {"DisplayFacing", "[display]\nfacing = \"z\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                      "radius = 1\n",
+    {"DisplayFacing",
+     "[display]\nfacing = \"z\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "5:10: 'facing' must be one of +x -x +y -y +z -z"},
-    {"DisplayParallel", "[display]\nup = \"+y\"\nfacing = \"-y\"\n[[handle]]\nname = \"a\"\n"
-                        "center = [0, 0, 0]\nradius = 1\n",
+    {"DisplayParallel",
+     "[display]\nup = \"+y\"\nfacing = \"-y\"\n[[handle]]\nname = \"a\"\n"
+     "center = [0, 0, 0]\nradius = 1\n",
      "6:10: 'facing' (-y) must be perpendicular to 'up' (+y)"},
-    {"DisplayYaw", "[display]\nyaw = 400\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
+    {"DisplayYaw",
+     "[display]\nyaw = 400\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n",
      "5:7: 'yaw' is 400 (expected a number in [-360, 360])"},
-    {"DisplayMargin", "[display]\nmargin = 0.5\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                      "radius = 1\n",
+    {"DisplayMargin",
+     "[display]\nmargin = 0.5\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "5:10: 'margin' is 0.5 (expected a number in [0, 0.45])"},
-    {"DisplayZoomType", "[display]\nzoom = \"big\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                        "radius = 1\n",
+    {"DisplayZoomType",
+     "[display]\nzoom = \"big\"\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "5:8: 'zoom' must be a number in [0.1, 10]"},
-    {"DisplayUnknown", "[display]\nroll = 3\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
-                       "radius = 1\n",
+    {"DisplayUnknown",
+     "[display]\nroll = 3\n[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "5:8: unknown key 'roll' in [display] (expected one of: up, facing, yaw, margin, zoom)"},
     {"HandleNotTables", "handle = 3\n",
      "4:10: 'handle' must be an array of tables [[handle]]\n"
@@ -137,8 +155,9 @@ const Case kCharacterCases[] = {
      "0:0: a character needs at least one [[handle]] (name + region)"},
     {"HandleNoName", "[[handle]]\ncenter = [0, 0, 0]\nradius = 1\n",
      "4:1: [[handle]] needs 'name' (a string)"},
-    {"HandleTwice", "[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n"
-                    "[[handle]]\nname = \"a\"\ncenter = [1, 0, 0]\nradius = 1\n",
+    {"HandleTwice",
+     "[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 1\n"
+     "[[handle]]\nname = \"a\"\ncenter = [1, 0, 0]\nradius = 1\n",
      "9:8: handle 'a' is defined twice"},
     {"HandleBoth", "[[handle]]\nname = \"a\"\nvertices = \"a.txt\"\ncenter = [0, 0, 0]\n",
      "4:1: handle 'a': give either 'vertices' or a region ('center' + 'radius', or 'auto' + "
@@ -164,8 +183,9 @@ const Case kCharacterCases[] = {
      "6:8: 'auto' must be true or false\n"
      "4:1: handle 'a' needs 'center' = [x, y, z] and 'radius' (or 'vertices' = \"file\", or "
      "'auto' = true)"},
-    {"HandleUnknown", "[[handle]]\nname = \"a\"\ncentre = [0, 0, 0]\ncenter = [0, 0, 0]\n"
-                      "radius = 1\n",
+    {"HandleUnknown",
+     "[[handle]]\nname = \"a\"\ncentre = [0, 0, 0]\ncenter = [0, 0, 0]\n"
+     "radius = 1\n",
      "6:10: unknown key 'centre' in [[handle]] (expected one of: name, center, radius, vertices, "
      "auto, rank, anchor)"},
 };
@@ -196,7 +216,8 @@ class PresetErrors : public ::testing::TestWithParam<Case> {};
 TEST_P(PresetErrors, ReportsTheValueAtFault) {
   const fs::path dir = test::scratch_dir();
   Diagnostics cd;
-  const Character c = read_character(test::write_text(dir / "blob.toml", kCharacter), options(), cd);
+  const Character c =
+      read_character(test::write_text(dir / "blob.toml", kCharacter), options(), cd);
   ASSERT_TRUE(cd.ok()) << cd.str();
   const fs::path file = test::write_text(dir / "p.toml", GetParam().toml);
   Diagnostics d;
@@ -226,11 +247,13 @@ const Case kPresetCases[] = {
      "2:8: 'beta' is 0 (expected a number in [0.001, 1])"},
     {"FilterGamma", "[filter]\ngamma = 1.5\n[[map]]\nhandle = \"left\"\njoint = \"HandLeft\"\n",
      "2:9: 'gamma' is 1.5 (expected a number in [0, 1])"},
-    {"FilterJitter", "[filter]\njitter_radius = -1\n[[map]]\nhandle = \"left\"\n"
-                     "joint = \"HandLeft\"\n",
+    {"FilterJitter",
+     "[filter]\njitter_radius = -1\n[[map]]\nhandle = \"left\"\n"
+     "joint = \"HandLeft\"\n",
      "2:17: 'jitter_radius' is -1 (expected a number in [0, 500])"},
-    {"FilterDeviation", "[filter]\nmax_deviation = \"far\"\n[[map]]\nhandle = \"left\"\n"
-                        "joint = \"HandLeft\"\n",
+    {"FilterDeviation",
+     "[filter]\nmax_deviation = \"far\"\n[[map]]\nhandle = \"left\"\n"
+     "joint = \"HandLeft\"\n",
      "2:17: 'max_deviation' must be a number in [0, 2000]"},
     {"FilterUnknown", "[filter]\nalpha = 0.5\n[[map]]\nhandle = \"left\"\njoint = \"HandLeft\"\n",
      "2:9: unknown key 'alpha' in [filter] (expected one of: beta, gamma, prediction, "
@@ -242,8 +265,9 @@ const Case kPresetCases[] = {
      "2:10: 'tail' is not a handle of character 'blob' (expected one of: left, right, top)"},
     {"MapAnchor", "[[map]]\nhandle = \"top\"\njoint = \"Head\"\n",
      "2:10: handle 'top' is a fixed anchor of 'blob'; it cannot follow a joint"},
-    {"MapTwice", "[[map]]\nhandle = \"left\"\njoint = \"HandLeft\"\n"
-                 "[[map]]\nhandle = \"left\"\njoint = \"HandRight\"\n",
+    {"MapTwice",
+     "[[map]]\nhandle = \"left\"\njoint = \"HandLeft\"\n"
+     "[[map]]\nhandle = \"left\"\njoint = \"HandRight\"\n",
      "5:10: handle 'left' is mapped twice (list several joints in 'joints' instead)"},
     {"MapNoJoint", "[[map]]\nhandle = \"left\"\n",
      "1:1: [[map]] needs exactly one of 'joint' = \"Name\" or 'joints' = [\"A\", \"B\"]"},
@@ -311,10 +335,12 @@ const Case kApplianceCases[] = {
      "4:10: 'source' is \"usb\" (expected \"device\" or \"replay\")"},
     {"ReplayMissing", CHARACTER "[kinect]\nsource = \"replay\"\n",
      "3:1: [kinect] with source = \"replay\" needs 'replay' (a path)"},
-    {"Tilt", CHARACTER "[kinect]\ntilt = 30\n", "4:8: 'tilt' is 30 (expected a number in [-27, 27])"},
+    {"Tilt", CHARACTER "[kinect]\ntilt = 30\n",
+     "4:8: 'tilt' is 30 (expected a number in [-27, 27])"},
     {"Level", CHARACTER "[logging]\nlevel = \"verbose\"\n",
      "4:9: 'level' is \"verbose\" (expected debug, info, warn or error)"},
-    {"Journald", CHARACTER "[logging]\njournald = \"no\"\n", "4:12: 'journald' must be true or false"},
+    {"Journald", CHARACTER "[logging]\njournald = \"no\"\n",
+     "4:12: 'journald' must be true or false"},
     {"Debounce", CHARACTER "[buttons]\ndebounce_ms = 5000\n",
      "4:15: 'debounce_ms' is 5000 (expected an integer in [0, 1000])"},
     {"LongPress", CHARACTER "[buttons]\nlong_press_ms = 50\n",
@@ -326,12 +352,14 @@ const Case kApplianceCases[] = {
     {"ButtonAction", CHARACTER "[[buttons.button]]\nline = 3\naction = \"jump\"\n",
      "5:10: 'action' is \"jump\" (expected next_character, previous_character, next_preset, "
      "previous_preset, reset or none)"},
-    {"ButtonLongAction", CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
-                         "long_action = \"hold\"\n",
+    {"ButtonLongAction",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "long_action = \"hold\"\n",
      "6:15: 'long_action' is \"hold\" (expected next_character, previous_character, next_preset, "
      "previous_preset, reset or none)"},
-    {"ButtonLineTwice", CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
-                        "[[buttons.button]]\nline = 3\naction = \"next_preset\"\n",
+    {"ButtonLineTwice",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "[[buttons.button]]\nline = 3\naction = \"next_preset\"\n",
      "7:8: line 3 is used by two buttons"},
     {"ButtonLineRange", CHARACTER "[[buttons.button]]\nline = 2000\naction = \"reset\"\n",
      "4:8: 'line' is 2000 (expected an integer in [0, 1023])"},
@@ -354,7 +382,8 @@ INSTANTIATE_TEST_SUITE_P(Reader, ApplianceErrors, ::testing::ValuesIn(kAppliance
 TEST(ApplianceErrors, CharacterProblemsNameTheCharacterFile) {
   const fs::path dir = test::scratch_dir();
   test::write_text(dir / "blob.toml", "name = \"blob\"\nmesh = \"m.off\"\ncache = \"c\"\n");
-  const fs::path file = test::write_text(dir / "mimic.toml", "[[character]]\nfile = \"blob.toml\"\n");
+  const fs::path file =
+      test::write_text(dir / "mimic.toml", "[[character]]\nfile = \"blob.toml\"\n");
   Diagnostics d;
   read_appliance(file, options(), d);
   ASSERT_EQ(d.items.size(), 2u) << d.str();
@@ -407,7 +436,8 @@ TEST_F(ValidationErrors, MeshMissing) {
   EXPECT_EQ(check(kHandle),
             fmt::format("2:8: mesh file {} does not exist (expected an OFF file; "
                         "${{MIMIC_SAMPLES}} is the sample data: run the build's sample fetch or "
-                        "set MIMIC_SAMPLES)", (dir_ / "blob.off").string()));
+                        "set MIMIC_SAMPLES)",
+                        (dir_ / "blob.off").string()));
 }
 
 TEST_F(ValidationErrors, MeshUnreadable) {
@@ -418,8 +448,9 @@ TEST_F(ValidationErrors, MeshUnreadable) {
 
 TEST_F(ValidationErrors, MeshNotBakeable) {
   // Two separate triangles: the bake wants one piece.
-  test::write_text(dir_ / "blob.off", "OFF\n6 2 0\n0 0 0\n1 0 0\n0 1 0\n5 0 0\n6 0 0\n5 1 0\n"
-                                      "3 0 1 2\n3 3 4 5\n");
+  test::write_text(dir_ / "blob.off",
+                   "OFF\n6 2 0\n0 0 0\n1 0 0\n0 1 0\n5 0 0\n6 0 0\n5 1 0\n"
+                   "3 0 1 2\n3 3 4 5\n");
   const std::string d = check("[[handle]]\nname = \"a\"\ncenter = [0, 0, 0]\nradius = 0.1\n");
   EXPECT_EQ(d.rfind("2:8: the bake refuses this mesh: ", 0), 0u) << d;
   EXPECT_NE(d.find("(expected a manifold mesh in one piece)"), std::string::npos) << d;
@@ -446,13 +477,15 @@ TEST_F(ValidationErrors, RegionsOverlap) {
   EXPECT_EQ(check("[[handle]]\nname = \"a\"\ncenter = [3, 0, 0]\nradius = 1\n"
                   "[[handle]]\nname = \"b\"\ncenter = [3.5, 0, 0]\nradius = 1\n"),
             fmt::format("8:1: handle 'b' overlaps handle 'a' in {} vertices (expected disjoint "
-                        "regions: move the centres apart or shrink the radii)", shared));
+                        "regions: move the centres apart or shrink the radii)",
+                        shared));
 }
 
 TEST_F(ValidationErrors, VertexFileUnreadable) {
   EXPECT_EQ(check("[[handle]]\nname = \"a\"\nvertices = \"a.txt\"\n"),
             fmt::format("4:1: handle 'a': cannot read the vertex file {} (expected a text file of "
-                        "vertex indices)", (dir_ / "a.txt").string()));
+                        "vertex indices)",
+                        (dir_ / "a.txt").string()));
 }
 
 TEST_F(ValidationErrors, VertexFileBadIndex) {
@@ -478,7 +511,8 @@ TEST_F(ValidationErrors, AutoRankBeyondTheExtremities) {
   ASSERT_GE(n, 3u);  // the far side of the waist, then both tips
   EXPECT_EQ(check("[[handle]]\nname = \"a\"\nauto = true\nrank = 40\nradius = 0.2\n"),
             fmt::format("4:1: handle 'a': the mesh has {} geodesic extremities (expected rank < "
-                        "{})", n, n));
+                        "{})",
+                        n, n));
 }
 
 TEST_F(ValidationErrors, ReplayFolder) {
@@ -492,18 +526,22 @@ TEST_F(ValidationErrors, ReplayFolder) {
     return diagnostics_in(d, file);
   };
   const std::string head = "[[character]]\nfile = \"blob.toml\"\n[kinect]\nsource = \"replay\"\n";
-  EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"),
-            fmt::format("5:10: replay folder {} does not exist (expected a fakenect dump folder, as "
-                        "`mimic record` writes)", (dir_ / "dump").string()));
+  EXPECT_EQ(
+      check_appliance_text(head + "replay = \"dump\"\n"),
+      fmt::format("5:10: replay folder {} does not exist (expected a fakenect dump folder, as "
+                  "`mimic record` writes)",
+                  (dir_ / "dump").string()));
   fs::create_directories(dir_ / "dump");
   EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"),
             fmt::format("5:10: replay folder {} has no INDEX.txt (expected a fakenect dump folder, "
-                        "as `mimic record` writes)", (dir_ / "dump").string()));
+                        "as `mimic record` writes)",
+                        (dir_ / "dump").string()));
   test::write_text(dir_ / "dump" / "INDEX.txt", "");
   EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"), "");
   EXPECT_EQ(check_appliance_text("[[character]]\nfile = \"blob.toml\"\n[kinect]\n"
                                  "replay = \"nowhere\"\n"),
-            "") << "only checked when the source is the replay";
+            "")
+      << "only checked when the source is the replay";
 }
 
 TEST_F(ValidationErrors, PresetMeaningless) {

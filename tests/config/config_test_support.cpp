@@ -40,7 +40,9 @@ geometry::TriMesh ellipsoid(int levels, double sx, double sy, double sz) {
   return m;
 }
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const fs::path& p) {
+  return "'" + p.string() + "'";
+}
 
 RunResult run_mimic(const std::string& args, const std::string& env) {
   const fs::path tool = fs::path(MIMIC_BINARY_DIR) / "firmware" / "tools" / "mimic";

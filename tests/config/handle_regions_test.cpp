@@ -106,9 +106,12 @@ TEST(HandleRegions, GeodesicExtremaOfAHumanAreItsHeadHandsAndFeet) {
   int feet = 0, head = 0, hands = 0;
   for (int v : extrema) {
     const double z = (mesh.V(v, 2) - zmin) / height;
-    if (z < 0.08) ++feet;
-    else if (z > 0.92) ++head;
-    else if (z > 0.3 && z < 0.7) ++hands;  // hanging arms of an A-pose end at the hips
+    if (z < 0.08)
+      ++feet;
+    else if (z > 0.92)
+      ++head;
+    else if (z > 0.3 && z < 0.7)
+      ++hands;  // hanging arms of an A-pose end at the hips
   }
   EXPECT_EQ(feet, 2);
   EXPECT_EQ(head, 1);
@@ -148,16 +151,17 @@ TEST(HandleRegions, OverlapsAreReportedOncePerPair) {
       mesh, d);
   ASSERT_EQ(d.items.size(), 1u) << d.str();
   std::vector<int> shared;
-  std::set_intersection(regions[0].begin(), regions[0].end(), regions[2].begin(),
-                        regions[2].end(), std::back_inserter(shared));
+  std::set_intersection(regions[0].begin(), regions[0].end(), regions[2].begin(), regions[2].end(),
+                        std::back_inserter(shared));
   ASSERT_FALSE(shared.empty());
-  EXPECT_EQ(d.items[0].message,
-            "handle 'c' overlaps handle 'a' in " + std::to_string(shared.size()) +
-                " vertices (expected disjoint regions: move the centres apart or shrink the radii)");
-  EXPECT_THROW(resolve_handle_regions(
-                   character_with({sphere("a", {3, 0, 0}, 1.0), sphere("c", {2.6, 0, 0}, 1.0)}),
-                   mesh),
-               Error);
+  EXPECT_EQ(
+      d.items[0].message,
+      "handle 'c' overlaps handle 'a' in " + std::to_string(shared.size()) +
+          " vertices (expected disjoint regions: move the centres apart or shrink the radii)");
+  EXPECT_THROW(
+      resolve_handle_regions(
+          character_with({sphere("a", {3, 0, 0}, 1.0), sphere("c", {2.6, 0, 0}, 1.0)}), mesh),
+      Error);
 }
 
 TEST(HandleRegions, ShippedCharactersResolveToDisjointNonEmptyRegions) {

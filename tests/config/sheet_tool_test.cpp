@@ -53,16 +53,18 @@ Counts count(const render::Image& img, const Eigen::Vector3f& colour) {
 TEST(SheetTool, WritesAPngWithEveryHandleColour) {
   const fs::path dir = scratch_dir();
   geometry::write_off(dir / "blob.off", ellipsoid(4, 3, 1, 1));
-  write_text(dir / "blob.toml",
-             "name = \"blob\"\nmesh = \"blob.off\"\ncache = \"blob.cache\"\npresets = [\"p.toml\"]\n"
-             "color = [0.9, 0.9, 0.9]\n"
-             "[[handle]]\nname = \"plus\"\ncenter = [3, 0, 0]\nradius = 0.6\n"
-             "[[handle]]\nname = \"minus\"\ncenter = [-3, 0, 0]\nradius = 0.6\n"
-             "[[handle]]\nname = \"front\"\ncenter = [0, 0, 1]\nradius = 0.4\nanchor = true\n"
-             "[[handle]]\nname = \"side\"\ncenter = [1.5, 0, 0.866]\nradius = 0.3\n");
-  write_text(dir / "p.toml", "name = \"p\"\n[[map]]\nhandle = \"plus\"\njoint = \"HandLeft\"\n"
-                             "[[map]]\nhandle = \"minus\"\njoints = [\"HandRight\", \"FootRight\"]\n"
-                             "axes = \"xy\"\nscale = 1.5\n");
+  write_text(
+      dir / "blob.toml",
+      "name = \"blob\"\nmesh = \"blob.off\"\ncache = \"blob.cache\"\npresets = [\"p.toml\"]\n"
+      "color = [0.9, 0.9, 0.9]\n"
+      "[[handle]]\nname = \"plus\"\ncenter = [3, 0, 0]\nradius = 0.6\n"
+      "[[handle]]\nname = \"minus\"\ncenter = [-3, 0, 0]\nradius = 0.6\n"
+      "[[handle]]\nname = \"front\"\ncenter = [0, 0, 1]\nradius = 0.4\nanchor = true\n"
+      "[[handle]]\nname = \"side\"\ncenter = [1.5, 0, 0.866]\nradius = 0.3\n");
+  write_text(dir / "p.toml",
+             "name = \"p\"\n[[map]]\nhandle = \"plus\"\njoint = \"HandLeft\"\n"
+             "[[map]]\nhandle = \"minus\"\njoints = [\"HandRight\", \"FootRight\"]\n"
+             "axes = \"xy\"\nscale = 1.5\n");
   const fs::path png = dir / "sheet.png";
   const auto r = run_mimic("sheet " + quoted(dir / "blob.toml") + " --preset p -o " + quoted(png) +
                            " --width 900 --height 560");

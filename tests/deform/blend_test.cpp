@@ -16,7 +16,8 @@ TEST(Blend, MatchesAPlainLoopForEverySlotCount) {
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   const int nv = 57, nt = 9;
   for (int slots = 1; slots <= 7; ++slots) {
-    std::vector<float> rest(nv * 3), weight(static_cast<std::size_t>(nv * slots)), T(nt * kTransformFloats);
+    std::vector<float> rest(nv * 3), weight(static_cast<std::size_t>(nv * slots)),
+        T(nt * kTransformFloats);
     std::vector<std::uint16_t> index(static_cast<std::size_t>(nv * slots));
     for (float& x : rest) x = u(rng);
     for (float& x : T) x = u(rng);
@@ -31,11 +32,16 @@ TEST(Blend, MatchesAPlainLoopForEverySlotCount) {
       for (int r = 0; r < 3; ++r) {
         double x = 0.0;
         for (int k = 0; k < slots; ++k) {
-          const float* t = &T[static_cast<std::size_t>(index[static_cast<std::size_t>(v * slots + k)]) * kTransformFloats + 4 * r];
-          const double p = t[0] * rest[3 * v] + t[1] * rest[3 * v + 1] + t[2] * rest[3 * v + 2] + t[3];
+          const float* t =
+              &T[static_cast<std::size_t>(index[static_cast<std::size_t>(v * slots + k)]) *
+                     kTransformFloats +
+                 4 * r];
+          const double p =
+              t[0] * rest[3 * v] + t[1] * rest[3 * v + 1] + t[2] * rest[3 * v + 2] + t[3];
           x += weight[static_cast<std::size_t>(v * slots + k)] * p;
         }
-        EXPECT_NEAR(out[static_cast<std::size_t>(3 * v + r)], x, 1e-5) << "slots " << slots << " vertex " << v;
+        EXPECT_NEAR(out[static_cast<std::size_t>(3 * v + r)], x, 1e-5)
+            << "slots " << slots << " vertex " << v;
       }
   }
 }

@@ -23,7 +23,8 @@ namespace fs = std::filesystem;
 namespace {
 
 // Header layout offsets (cache.cpp's FileHeader), for corrupting on purpose.
-constexpr std::size_t kVersionAt = 8, kByteOrderAt = 12, kSectionCountAt = 48, kTableChecksumAt = 64;
+constexpr std::size_t kVersionAt = 8, kByteOrderAt = 12, kSectionCountAt = 48,
+                      kTableChecksumAt = 64;
 constexpr std::size_t kHeaderChecksumAt = 120, kTableAt = 128, kEntryBytes = 88, kRowsAt = 48;
 
 struct Fixture {
@@ -33,7 +34,8 @@ struct Fixture {
   fs::path dir = make_dir();
   fs::path mesh_file = dir / "torus.off";
   static fs::path make_dir() {
-    const fs::path d = fs::path(::testing::TempDir()) / ("mimic-cache-test-" + std::to_string(getpid()));
+    const fs::path d =
+        fs::path(::testing::TempDir()) / ("mimic-cache-test-" + std::to_string(getpid()));
     fs::create_directories(d);
     return d;
   }
@@ -45,7 +47,8 @@ struct Fixture {
   std::vector<std::byte> bytes;
   Fixture() {
     const auto M = mimic::geometry::mass_matrix(mesh);
-    space = reduced_space_from_fields(mesh, M, eigenfields(mimic::geometry::cotangent_matrix(mesh), M, 8), {});
+    space = reduced_space_from_fields(
+        mesh, M, eigenfields(mimic::geometry::cotangent_matrix(mesh), M, 8), {});
     mimic::geometry::write_off(mesh_file, mesh);
     info.params = {8, 10, 0, 0};
     info.source_hash = source_hash(mesh_file, info.params);
@@ -80,7 +83,9 @@ T get(const std::vector<std::byte>& b, std::size_t at) {
   std::memcpy(&v, b.data() + at, sizeof v);
   return v;
 }
-void reseal_header(std::vector<std::byte>& b) { put(b, kHeaderChecksumAt, XXH3_64bits(b.data(), kHeaderChecksumAt)); }
+void reseal_header(std::vector<std::byte>& b) {
+  put(b, kHeaderChecksumAt, XXH3_64bits(b.data(), kHeaderChecksumAt));
+}
 void reseal_table(std::vector<std::byte>& b) {
   const auto n = get<std::uint32_t>(b, kSectionCountAt);
   put(b, kTableChecksumAt, XXH3_64bits(b.data() + kTableAt, n * kEntryBytes));
@@ -112,7 +117,8 @@ TEST(Cache, RoundTripMapsEveryArrayUnchanged) {
   for (int v = 0; v < c.vertex_count(); ++v)
     for (int k = 0; k < 3; ++k) ASSERT_EQ(c.rest()[3 * v + k], static_cast<float>(f.mesh.V(v, k)));
   // Sections are 64-byte aligned in the mapping: usable in place.
-  for (const SectionView& v : c.sections()) EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data) % 64, 0u) << v.name;
+  for (const SectionView& v : c.sections())
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data) % 64, 0u) << v.name;
   const auto extra = c.section_f64("solver.test", 2, 3);
   EXPECT_EQ(extra[5], 6.5);
   EXPECT_THAT([&] { c.section_f32("solver.test"); }, ::testing::Throws<mimic::Error>());
@@ -132,8 +138,8 @@ TEST(Cache, RoundTripMapsEveryArrayUnchanged) {
 
 TEST(Cache, RefusesTruncatedFilesAtEveryLength) {
   const Fixture f;
-  for (std::size_t n : {std::size_t{0}, std::size_t{5}, std::size_t{127}, std::size_t{128}, std::size_t{300},
-                        f.bytes.size() / 2, f.bytes.size() - 1}) {
+  for (std::size_t n : {std::size_t{0}, std::size_t{5}, std::size_t{127}, std::size_t{128},
+                        std::size_t{300}, f.bytes.size() / 2, f.bytes.size() - 1}) {
     std::vector<std::byte> b(f.bytes.begin(), f.bytes.begin() + static_cast<std::ptrdiff_t>(n));
     EXPECT_THAT(f.open_error(b), HasSubstr("truncated")) << n;
   }
@@ -145,13 +151,16 @@ TEST(Cache, RefusesAFlippedByteInEverySection) {
   const CharacterCache good = CharacterCache::open(p);
   std::vector<std::pair<std::string, std::size_t>> where;
   for (const SectionView& v : good.sections())
-    if (v.bytes) where.emplace_back(std::string(v.name), static_cast<std::size_t>(v.data - good.sections()[0].data));
+    if (v.bytes)
+      where.emplace_back(std::string(v.name),
+                         static_cast<std::size_t>(v.data - good.sections()[0].data));
   const std::size_t first = get<std::uint64_t>(f.bytes, kTableAt + 64);  // offset of section 0
   ASSERT_EQ(where.size(), 13u);
   for (const auto& [name, rel] : where) {
     std::vector<std::byte> b = f.bytes;
     b[first + rel + 3] ^= std::byte{0x10};
-    EXPECT_THAT(f.open_error(b), HasSubstr("corrupted cache: the checksum of section '" + name + "'"));
+    EXPECT_THAT(f.open_error(b),
+                HasSubstr("corrupted cache: the checksum of section '" + name + "'"));
   }
   // The header and the table are checked too.
   std::vector<std::byte> b = f.bytes;
@@ -188,7 +197,8 @@ TEST(Cache, RefusesOversizedCountsBeforeAllocating) {
   b = f.bytes;
   put<std::int64_t>(b, kTableAt + kRowsAt, std::int64_t{1} << 40);
   reseal_table(b);
-  EXPECT_THAT(f.open_error(b), HasSubstr("corrupted cache: section 'mesh.V' claims 1099511627776 by 3"));
+  EXPECT_THAT(f.open_error(b),
+              HasSubstr("corrupted cache: section 'mesh.V' claims 1099511627776 by 3"));
   // Rows and bytes both inflated consistently: then the section runs past the end of the file.
   b = f.bytes;
   const auto rows = static_cast<std::int64_t>(b.size() / 6);

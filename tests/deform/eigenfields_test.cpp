@@ -29,14 +29,16 @@ TEST(Eigenfields, ResidualsAreSmallAndVectorsMOrthonormal) {
   ASSERT_EQ(E.cols(), 8);
   for (int i = 0; i < 8; ++i) {
     const Eigen::VectorXd r = -(p.L * E.col(i)) - p.fields.eigenvalues(i) * (p.M * E.col(i));
-    EXPECT_LT(r.norm(), 1e-7 * (p.M * E.col(i)).norm() * std::max(1.0, p.fields.eigenvalues(i))) << i;
+    EXPECT_LT(r.norm(), 1e-7 * (p.M * E.col(i)).norm() * std::max(1.0, p.fields.eigenvalues(i)))
+        << i;
   }
   const Eigen::MatrixXd G = E.transpose() * (p.M * E);
   EXPECT_LT((G - Eigen::MatrixXd::Identity(8, 8)).cwiseAbs().maxCoeff(), 1e-8);
   // The constant eigenvector is dropped: each kept field is M-orthogonal to the constant.
   const Eigen::VectorXd ones = Eigen::VectorXd::Ones(E.rows());
   EXPECT_LT((E.transpose() * (p.M * ones)).cwiseAbs().maxCoeff(), 1e-8);
-  for (int i = 1; i < 8; ++i) EXPECT_LE(p.fields.eigenvalues(i - 1), p.fields.eigenvalues(i) + 1e-12);
+  for (int i = 1; i < 8; ++i)
+    EXPECT_LE(p.fields.eigenvalues(i - 1), p.fields.eigenvalues(i) + 1e-12);
   EXPECT_GT(p.fields.eigenvalues(0), 1e-3);
 }
 

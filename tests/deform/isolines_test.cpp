@@ -55,7 +55,8 @@ TEST(Isolines, StandingTorusHasTwoLoopsBetweenTheHoleAndOneAbove) {
     EXPECT_EQ(loops.loop_count[j], expected) << "isovalue " << iso(j);
   }
   // Nearest loops: a vertex in a two-loop band picks the loop on its own side (x sign).
-  const auto nearest = mimic::deform::nearest_loops(m, mimic::geometry::vertex_adjacency(m), h, iso, band, loops);
+  const auto nearest =
+      mimic::deform::nearest_loops(m, mimic::geometry::vertex_adjacency(m), h, iso, band, loops);
   for (int v = 0; v < m.vertex_count(); ++v) {
     const int b = band(v);
     // Near x = 0 (over the top of the ring) both loops are about as near: no expectation there.

@@ -13,11 +13,14 @@ using namespace mimic::deform;
 
 namespace {
 
-mimic::geometry::TriMesh shape() { return mimic::test::standing_torus(64, 16); }
+mimic::geometry::TriMesh shape() {
+  return mimic::test::standing_torus(64, 16);
+}
 
 ReducedSpace build_reduced_space(const mimic::geometry::TriMesh& m, const ReducedSpaceOptions& o) {
   const auto M = mimic::geometry::mass_matrix(m);
-  return reduced_space_from_fields(m, M, eigenfields(mimic::geometry::cotangent_matrix(m), M, o.fields), o);
+  return reduced_space_from_fields(
+      m, M, eigenfields(mimic::geometry::cotangent_matrix(m), M, o.fields), o);
 }
 
 std::vector<float> rest_of(const mimic::geometry::TriMesh& m) {
@@ -28,7 +31,10 @@ std::vector<float> rest_of(const mimic::geometry::TriMesh& m) {
 }
 
 BlendSkin skin_of(const ReducedSpace& s, const std::vector<float>& rest) {
-  return {static_cast<int>(s.skin_index.rows()), s.slots(), s.transform_count(), rest,
+  return {static_cast<int>(s.skin_index.rows()),
+          s.slots(),
+          s.transform_count(),
+          rest,
           {s.skin_index.data(), static_cast<std::size_t>(s.skin_index.size())},
           {s.skin_weight.data(), static_cast<std::size_t>(s.skin_weight.size())}};
 }
@@ -87,7 +93,8 @@ TEST(ReducedSpace, IdentityTransformsReproduceTheRestPose) {
     std::vector<float> out(rest.size());
     blend_vertices(skin_of(s, rest), T, out);
     double worst = 0;
-    for (std::size_t i = 0; i < out.size(); ++i) worst = std::max(worst, std::abs(double(out[i]) - m.V(i / 3, i % 3)));
+    for (std::size_t i = 0; i < out.size(); ++i)
+      worst = std::max(worst, std::abs(double(out[i]) - m.V(i / 3, i % 3)));
     EXPECT_LT(worst, 1e-6 * diag);
     // The same through the sparse W: X_c = W R_c.
     const auto W = blend_matrix(m, s);

@@ -37,7 +37,8 @@ const char* kSplitTetraObj =
     "v 1 -1 -1\nv -1 -1 1\nv -1 1 -1\n"
     "f 1 2 3\nf 4 5 6\nf 7 8 9\nf 10 11 12\n";
 
-const char* kTetraOff = "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
+const char* kTetraOff =
+    "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
 
 }  // namespace
 
@@ -51,7 +52,8 @@ TEST(Import, WeldsTheVerticesAssimpSplits) {
 TEST(Import, ReadsOffPlyAndStl) {
   EXPECT_EQ(mimic::geometry::import_mesh(write("tetra.off", kTetraOff)).mesh.vertex_count(), 4);
   const std::string ply =
-      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float z\n"
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\nproperty float "
+      "z\n"
       "element face 4\nproperty list uchar int vertex_indices\nend_header\n"
       "1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n3 0 1 2\n3 0 3 1\n3 0 2 3\n3 1 3 2\n";
   EXPECT_EQ(mimic::geometry::import_mesh(write("tetra.ply", ply)).mesh.vertex_count(), 4);
@@ -60,8 +62,9 @@ TEST(Import, ReadsOffPlyAndStl) {
   const int F[4][3] = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
   for (const auto& f : F) {
     stl += "facet normal 0 0 0\nouter loop\n";
-    for (int k : f) stl += "vertex " + std::to_string(V[k][0]) + " " + std::to_string(V[k][1]) + " " +
-                           std::to_string(V[k][2]) + "\n";
+    for (int k : f)
+      stl += "vertex " + std::to_string(V[k][0]) + " " + std::to_string(V[k][1]) + " " +
+             std::to_string(V[k][2]) + "\n";
     stl += "endloop\nendfacet\n";
   }
   stl += "endsolid t\n";
@@ -105,7 +108,8 @@ TEST(Import, RefusesZeroAreaFaces) {
 }
 
 TEST(Import, RefusesUnreadableFiles) {
-  EXPECT_THAT(import_error("/nonexistent/dir/ghost.obj"), HasSubstr("ghost.obj: cannot read the mesh: no such file"));
+  EXPECT_THAT(import_error("/nonexistent/dir/ghost.obj"),
+              HasSubstr("ghost.obj: cannot read the mesh: no such file"));
   const auto garbage = write("garbage.glb", std::string("\x01\x02\x03 this is not a mesh"));
   EXPECT_THAT(import_error(garbage), HasSubstr("garbage.glb: cannot read the mesh"));
   const auto empty = write("empty.obj", "# nothing\n");
@@ -120,7 +124,8 @@ TEST(Import, OffFilesKeepTheirIndexingAndReportTheLine) {
   EXPECT_EQ(r.mesh.vertex_count(), 4);
   EXPECT_EQ(r.mesh.face_count(), 4);
   EXPECT_EQ(r.clean.welded, 0);
-  const auto bad = write("bad-index.off", "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n"
-                                          "3 0 1 2\n3 0 3 1\n3 0 2 9\n3 1 3 2\n");
+  const auto bad = write("bad-index.off",
+                         "OFF\n4 4 0\n1 1 1\n1 -1 -1\n-1 1 -1\n-1 -1 1\n"
+                         "3 0 1 2\n3 0 3 1\n3 0 2 9\n3 1 3 2\n");
   EXPECT_THAT(import_error(bad), HasSubstr("bad-index.off:"));
 }

@@ -110,10 +110,9 @@ TEST(MeshClean, KeepsApartVerticesThatOnlyTouch) {
   // faces, so they stay apart.
   TriMesh m;
   m.V.resize(7, 3);
-  m.V << 0, 0, 0,  // C
-      1, 0, 0,     // A
-      0.5, 1, 0, 0.5, -1, 0,
-      1, 0, 0,  // B, where A is
+  m.V << 0, 0, 0,                      // C
+      1, 0, 0,                         // A
+      0.5, 1, 0, 0.5, -1, 0, 1, 0, 0,  // B, where A is
       0.5, 0, 1, 0.5, 0, -1;
   m.F.resize(4, 3);
   m.F << 0, 1, 2, 1, 0, 3, 0, 4, 5, 4, 0, 6;

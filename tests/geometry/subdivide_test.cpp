@@ -33,9 +33,10 @@ TEST(LoopSubdivide, SmoothsTowardsTheLimitAndKeepsOrientation) {
   // Outward orientation kept: the signed volume stays positive.
   double volume = 0;
   for (int f = 0; f < s.face_count(); ++f)
-    volume += Eigen::Vector3d(s.V.row(s.F(f, 0)))
-                  .dot(Eigen::Vector3d(s.V.row(s.F(f, 1))).cross(Eigen::Vector3d(s.V.row(s.F(f, 2))))) /
-              6.0;
+    volume +=
+        Eigen::Vector3d(s.V.row(s.F(f, 0)))
+            .dot(Eigen::Vector3d(s.V.row(s.F(f, 1))).cross(Eigen::Vector3d(s.V.row(s.F(f, 2))))) /
+        6.0;
   EXPECT_GT(volume, 3.0);
   EXPECT_LT(volume, 4.0 * 3.14159265 / 3.0);
 }
@@ -68,7 +69,8 @@ TEST(OffFile, RoundTripIsExactAndErrorsNameTheLine) {
     mimic::geometry::read_off(bad);
     FAIL() << "expected an error";
   } catch (const mimic::Error& e) {
-    EXPECT_NE(std::string(e.what()).find("bad.off:4: 'x' is not a vertex coordinate"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("bad.off:4: 'x' is not a vertex coordinate"),
+              std::string::npos)
         << e.what();
   }
   mimic::write_file_atomic(bad, std::string_view("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n"));
@@ -80,8 +82,8 @@ TEST(OffFile, RoundTripIsExactAndErrorsNameTheLine) {
 
   // Writers that print a '+' sign or exponents are read; nothing else may follow a number.
   const auto signs = dir / "signs.off";
-  mimic::write_file_atomic(signs,
-                           std::string_view("OFF\n3 1 0\n+0 -0.5 1e-3\n+1.5E+1 0 0\n0 1 0\n3 0 1 2\n"));
+  mimic::write_file_atomic(
+      signs, std::string_view("OFF\n3 1 0\n+0 -0.5 1e-3\n+1.5E+1 0 0\n0 1 0\n3 0 1 2\n"));
   const TriMesh s = mimic::geometry::read_off(signs);
   EXPECT_EQ(s.V(0, 0), 0.0);
   EXPECT_EQ(s.V(0, 1), -0.5);

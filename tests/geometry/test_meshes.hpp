@@ -42,7 +42,8 @@ inline geometry::TriMesh icosphere(int levels) {
   m.V.resize(static_cast<int>(V.size()), 3);
   for (std::size_t i = 0; i < V.size(); ++i) m.V.row(static_cast<int>(i)) = V[i].transpose();
   m.F.resize(static_cast<int>(F.size()), 3);
-  for (std::size_t i = 0; i < F.size(); ++i) m.F.row(static_cast<int>(i)) << F[i][0], F[i][1], F[i][2];
+  for (std::size_t i = 0; i < F.size(); ++i)
+    m.F.row(static_cast<int>(i)) << F[i][0], F[i][1], F[i][2];
   return m;
 }
 

@@ -27,7 +27,9 @@ namespace fs = std::filesystem;
 using capture::SourceEvent;
 using namespace std::chrono_literals;
 
-fs::path openiss() { return fs::path(MIMIC_SHARED_DATA_DIR) / "kinect/openiss-standing"; }
+fs::path openiss() {
+  return fs::path(MIMIC_SHARED_DATA_DIR) / "kinect/openiss-standing";
+}
 
 // A simulated recording (man.off driven by CMU 01_01, clutter, sensor tilted down 8 degrees).
 void simulate_dump(const fs::path& dir, int frames) {
@@ -91,7 +93,8 @@ class FakenectTest : public ::testing::Test {
     KinectSource source(options);
     const auto events = drain(source, limit);
     ASSERT_FALSE(events.empty());
-    EXPECT_EQ(events.back().kind, SourceEvent::Kind::lost) << "the end of the dump is a lost device";
+    EXPECT_EQ(events.back().kind, SourceEvent::Kind::lost)
+        << "the end of the dump is a lost device";
     std::vector<const capture::DumpEntry*> depth;
     for (const auto& e : index.entries)
       if (e.type == 'd') depth.push_back(&e);
@@ -131,7 +134,8 @@ TEST_F(FakenectTest, WrittenDumpArrivesCompleteWithItsAccelerometer) {
   capture::DumpWriter w(tmp_ / "dump");
   for (int k = 0; k < 10; ++k) {
     std::vector<std::uint16_t> raw(capture::kDepthPixels);
-    for (int i = 0; i < capture::kDepthPixels; ++i) raw[i] = static_cast<std::uint16_t>((i + 13 * k) % 2048);
+    for (int i = 0; i < capture::kDepthPixels; ++i)
+      raw[i] = static_cast<std::uint16_t>((i + 13 * k) % 2048);
     w.add_accel(1000 + k / 30.0, 2000000u * k, capture::accel_for_tilt(-12));
     w.add_depth(1000 + k / 30.0, 2000000u * k, raw);
   }
@@ -156,15 +160,17 @@ TEST_F(FakenectTest, MimicRecordUnderFakenectWritesBackByteIdenticalDepthFiles) 
   if (fs::exists(openiss() / "INDEX.txt")) dumps.push_back(openiss());
   for (const fs::path& dump : dumps) {
     const fs::path out = tmp_ / ("again-" + dump.filename().string());
-    const std::string cmd = "timeout 60 /usr/bin/fakenect '" + dump.string() + "' '" + mimic.string() +
-                            "' record '" + out.string() + "' > '" + (tmp_ / "record.log").string() + "' 2>&1";
+    const std::string cmd = "timeout 60 /usr/bin/fakenect '" + dump.string() + "' '" +
+                            mimic.string() + "' record '" + out.string() + "' > '" +
+                            (tmp_ / "record.log").string() + "' 2>&1";
     const int status = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(status)) << cmd;
     ASSERT_EQ(WEXITSTATUS(status), 0) << cmd << "\n" << read_file(tmp_ / "record.log");
     EXPECT_THAT(read_file(tmp_ / "record.log"), ::testing::HasSubstr("(lost"));
     const auto a = depth_files(dump), b = depth_files(out);
     ASSERT_EQ(a.size(), b.size()) << dump;
-    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << dump << ": depth file " << k;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ASSERT_EQ(a[k], b[k]) << dump << ": depth file " << k;
     capture::validate_dump(out);
   }
 }
@@ -199,8 +205,8 @@ TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
   const capture::DumpIndex original = capture::read_dump_index(openiss());
   play(openiss());
   KinectOptions options;
-    options.queue_frames = 1000;
-    KinectSource source(options);
+  options.queue_frames = 1000;
+  KinectSource source(options);
   capture::DumpWriter writer(tmp_ / "again");
   const capture::RecordResult r = capture::record_dump(source, writer, {});
   EXPECT_THAT(r.ended, ::testing::StartsWith("lost"));

@@ -132,8 +132,9 @@ TEST(SkeletonFilter, UntrackedJointHoldsThenEasesBack) {
     EXPECT_DOUBLE_EQ(out(index(Joint::Head), 1), 300);  // the others go on
   }
   // Seen again at 220: it starts where it was held and reaches 220 after 0.3 s (smoothstep).
-  const std::vector<double> expected_a = {0, 0.07407407407407407, 0.25925925925925924, 0.5,
-                                          0.7407407407407407, 0.9259259259259259, 1, 1};
+  const std::vector<double> expected_a = {
+      0, 0.07407407407407407, 0.25925925925925924, 0.5, 0.7407407407407407, 0.9259259259259259, 1,
+      1};
   for (double a : expected_a) {
     filter_skeleton(f, skeleton_at(220), t, out);
     t += dt;

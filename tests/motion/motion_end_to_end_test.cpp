@@ -29,10 +29,9 @@ Skeleton standing() {
   Skeleton s;
   s.tracked = true;
   const double xy[kJointCount][2] = {
-      {0, 1000},    {0, 1200},    {0, 1500},    {0, 1700},    {200, 1450},  {250, 1200},
-      {280, 1000},  {290, 920},   {-200, 1450}, {-250, 1200}, {-280, 1000}, {-290, 920},
-      {100, 1000},  {100, 550},   {100, 100},   {100, 50},    {-100, 1000}, {-100, 550},
-      {-100, 100},  {-100, 50}};
+      {0, 1000},  {0, 1200},    {0, 1500},    {0, 1700},    {200, 1450}, {250, 1200}, {280, 1000},
+      {290, 920}, {-200, 1450}, {-250, 1200}, {-280, 1000}, {-290, 920}, {100, 1000}, {100, 550},
+      {100, 100}, {100, 50},    {-100, 1000}, {-100, 550},  {-100, 100}, {-100, 50}};
   for (int k = 0; k < kJointCount; ++k) {
     s.position.row(k) << xy[k][0], xy[k][1], 2500;
     s.state[static_cast<std::size_t>(k)] = JointState::Tracked;
@@ -47,8 +46,12 @@ double smooth(double x) {
 
 // The truth: hands move over the first second, hold still for the next. Camera mm.
 const Eigen::RowVector3d kLeftMove(-120, 150, 0), kRightMove(60, -100, -80);
-Eigen::RowVector3d left_at(double t) { return smooth(t) * kLeftMove; }
-Eigen::RowVector3d right_at(double t) { return smooth(t) * kRightMove; }
+Eigen::RowVector3d left_at(double t) {
+  return smooth(t) * kLeftMove;
+}
+Eigen::RowVector3d right_at(double t) {
+  return smooth(t) * kRightMove;
+}
 
 class EndToEnd : public ::testing::Test {
  protected:
@@ -98,7 +101,8 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   const geometry::TriMesh mesh = deform::cache_mesh(*cache_);
   config::Character character;
   character.name = "ellipsoid";
-  character.handles = {sphere("plus", {3, 0, 0}, 0.7, false), sphere("minus", {-3, 0, 0}, 0.7, false),
+  character.handles = {sphere("plus", {3, 0, 0}, 0.7, false),
+                       sphere("minus", {-3, 0, 0}, 0.7, false),
                        sphere("belly", {0, -1, 0}, 0.45, true)};
   config::Preset preset;
   preset.name = "test";
@@ -126,7 +130,8 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   // What the mapping should make of a truth move d (camera mm), worked out from retarget.hpp:
   // facing view P = diag(-1, 1, -1), form scaling w / u with w the view extent of the rest bbox
   // (z: the mean of x and y) and u = 1750 mm the visitor's height, identity display rotation.
-  const Eigen::Vector3d w(hi.x() - lo.x(), hi.y() - lo.y(), 0.5 * (hi.x() - lo.x() + hi.y() - lo.y()));
+  const Eigen::Vector3d w(hi.x() - lo.x(), hi.y() - lo.y(),
+                          0.5 * (hi.x() - lo.x() + hi.y() - lo.y()));
   auto expected = [&](const Eigen::RowVector3d& d) -> Eigen::RowVector3d {
     return Eigen::RowVector3d(-d.x() * w.x(), d.y() * w.y(), -d.z() * w.z()) / 1750.0;
   };
@@ -159,17 +164,19 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   EXPECT_LT((held.row(1) - (rest.row(1) + minus_move)).norm(), 0.05 * minus_move.norm()) << held;
   Xp = pose();
   for (int h = 0; h < 2; ++h) {
-    const Eigen::RowVector3d moved = centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
+    const Eigen::RowVector3d moved =
+        centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
     const Eigen::RowVector3d want = held.row(h) - rest.row(h);
-    EXPECT_LT((moved - want).norm(), 0.15 * want.norm()) << "handle " << h << ": " << moved
-                                                          << " for " << want;
+    EXPECT_LT((moved - want).norm(), 0.15 * want.norm())
+        << "handle " << h << ": " << moved << " for " << want;
     EXPECT_GT(moved.dot(want), 0.9 * want.squaredNorm()) << "handle " << h;
   }
   EXPECT_LT((centroid(Xp, regions[2]) - rest.row(2)).norm(), 0.05) << "the anchor holds";
 
   // The visitor leaves: about a second later the character is back at rest.
   Skeleton nobody;
-  for (int frame = 0; frame < 33; ++frame, t += dt) solver->solve(motion_step(motion, nobody, t), T);
+  for (int frame = 0; frame < 33; ++frame, t += dt)
+    solver->solve(motion_step(motion, nobody, t), T);
   EXPECT_TRUE(motion.state.targets.isApprox(motion.setup.rest));
   Xp = pose();
   // The solver comes back from its warm start by iterating: every vertex within 0.5 % of the
@@ -223,22 +230,27 @@ TEST(EndToEndShipped, CowPegasusFollowsTheHands) {
     solver->solve(motion_step(motion, s, t), T);
   }
   deform::blend_vertices(cache.skin(), T, X);
-  const Eigen::MatrixXd Xp = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-                                 X.data(), cache.vertex_count(), 3)
-                                 .cast<double>();
+  const Eigen::MatrixXd Xp =
+      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+          X.data(), cache.vertex_count(), 3)
+          .cast<double>();
   const double diagonal = (hi - lo).norm();
   for (const auto& [h, truth] : {std::pair{head, kLeftMove}, std::pair{tail, kRightMove}}) {
     const Eigen::RowVector3d want = expected(truth.transpose());
-    const Eigen::RowVector3d moved = centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
+    const Eigen::RowVector3d moved =
+        centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
     ASSERT_GT(want.norm(), 0.03 * diagonal);  // a move worth measuring
     ::testing::Test::RecordProperty(character.handles[static_cast<std::size_t>(h)].name + "_error",
                                     std::to_string((moved - want).norm() / want.norm()));
     EXPECT_LT((moved - want).norm(), 0.2 * want.norm())
-        << character.handles[static_cast<std::size_t>(h)].name << " moved " << moved << " for " << want;
+        << character.handles[static_cast<std::size_t>(h)].name << " moved " << moved << " for "
+        << want;
   }
-  for (const char* foot : {"front_left_foot", "front_right_foot", "hind_left_foot", "hind_right_foot"}) {
+  for (const char* foot :
+       {"front_left_foot", "front_right_foot", "hind_left_foot", "hind_right_foot"}) {
     const int h = character.handle_index(foot);
-    EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(), 0.02 * diagonal)
+    EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(),
+              0.02 * diagonal)
         << foot << " follows a foot that stood still";
   }
   fs::remove_all(character.cache.parent_path());

@@ -25,7 +25,8 @@ namespace fs = std::filesystem;
 
 TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
   const fs::path clip_file = "/usr/share/assimp/models/BVH/01_03.bvh";
-  if (!fs::exists(clip_file)) GTEST_SKIP() << "assimp-testmodels not installed (" << clip_file << ")";
+  if (!fs::exists(clip_file))
+    GTEST_SKIP() << "assimp-testmodels not installed (" << clip_file << ")";
   if (const std::string missing = e2e::shipped_samples_missing("armadillo"); !missing.empty())
     GTEST_SKIP() << missing;
   const auto shipped = e2e::load_shipped_scene("armadillo", "mirror", "simulated-e2e");
@@ -43,14 +44,15 @@ TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
 
   // For each mapped handle: its solver row and the visitor's joint that drives it (mirrored).
   struct Followed {
-    int row;       // in motion.setup.handles
-    int region;    // character handle index
-    int joint;     // the visitor's joint (after the mirror)
+    int row;     // in motion.setup.handles
+    int region;  // character handle index
+    int joint;   // the visitor's joint (after the mirror)
   };
   std::vector<Followed> followed;
   for (std::size_t i = 0; i < motion.setup.handles.size(); ++i)
     if (motion.setup.rows[i].size() == 1)
-      followed.push_back({static_cast<int>(i), motion.setup.handles[i], motion.setup.rows[i][0].first});
+      followed.push_back(
+          {static_cast<int>(i), motion.setup.handles[i], motion.setup.rows[i][0].first});
   ASSERT_EQ(followed.size(), 3u);  // both hands and the head
 
   simulate::SimulatedFrame frame;
@@ -72,9 +74,9 @@ TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
       // The joint's truth move relative to the hips since the first frame, mapped as
       // retarget.hpp says (the setup's A_i, the mask and scale, 1/u with u the visitor's height
       // as estimated): where the handle should be.
-      const Eigen::Vector3d d = ((frame.truth.row(fo.joint) - frame.truth.row(0)) -
-                                 (first.row(fo.joint) - first.row(0)))
-                                    .transpose();
+      const Eigen::Vector3d d =
+          ((frame.truth.row(fo.joint) - frame.truth.row(0)) - (first.row(fo.joint) - first.row(0)))
+              .transpose();
       const Eigen::Vector3d want =
           motion.setup.to_model[static_cast<std::size_t>(fo.row)] *
           motion.setup.mask_scale[static_cast<std::size_t>(fo.row)].cwiseProduct(d) /
@@ -92,9 +94,9 @@ TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
     const auto& name = character.handles[static_cast<std::size_t>(followed[f].region)].name;
     const double relative = std::sqrt(error2[f] / motion2[f]);
     ::testing::Test::RecordProperty(name + "_rms_relative_error", std::to_string(relative));
-    ::testing::Test::RecordProperty(name + "_rms_move_of_diagonal",
-                                    std::to_string(std::sqrt(motion2[f] / (frames - 10)) /
-                                                   (hi - lo).norm()));
+    ::testing::Test::RecordProperty(
+        name + "_rms_move_of_diagonal",
+        std::to_string(std::sqrt(motion2[f] / (frames - 10)) / (hi - lo).norm()));
     EXPECT_GT(std::sqrt(motion2[f] / (frames - 10)), 0.005 * (hi - lo).norm()) << name << " moved";
     EXPECT_LT(relative, 0.1) << name;  // measured 1.4-3 % (filter lag, solver residual)
   }

@@ -129,7 +129,8 @@ TEST(Retarget, AxisMasksAndScales) {
   Targets off = move(character(), preset({map("a", {Joint::HandLeft}, "y")}), standing(),
                      moved(Joint::HandLeft, kD));
   EXPECT_TRUE(off.row(0).isApprox(Eigen::RowVector3d(0, 80, 0) / kHeight)) << off;
-  // Scale (2, 1, 0.5) on all axes: d .* s = (20, 20, 15); P -> (-20, 20, -15); w .* -> (-40, 80, -45)
+  // Scale (2, 1, 0.5) on all axes: d .* s = (20, 20, 15); P -> (-20, 20, -15); w .* -> (-40, 80,
+  // -45)
   off = move(character(), preset({map("a", {Joint::HandLeft}, "xyz", {2, 1, 0.5})}), standing(),
              moved(Joint::HandLeft, kD));
   EXPECT_TRUE(off.row(0).isApprox(Eigen::RowVector3d(-40, 80, -45) / kHeight)) << off;
@@ -177,8 +178,8 @@ TEST(Retarget, AJointNotSeenContributesNothingButKeepsItsWeight) {
   f.joints[static_cast<std::size_t>(index(Joint::HandRight))].valid = false;
   retarget_step(setup, st, standing(), f, true, 0);
   retarget_step(setup, st, moved(Joint::HandRight, kD, moved(Joint::HandLeft, kD)), f, true, 0.03);
-  EXPECT_TRUE((st.targets - setup.rest).row(0).isApprox(0.5 * Eigen::RowVector3d(-20, 80, -90) /
-                                                         kHeight));
+  EXPECT_TRUE(
+      (st.targets - setup.rest).row(0).isApprox(0.5 * Eigen::RowVector3d(-20, 80, -90) / kHeight));
 }
 
 TEST(Retarget, ReferenceJointCancelsWalkingAbout) {

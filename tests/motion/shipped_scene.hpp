@@ -29,7 +29,7 @@ struct ShippedScene {
   Eigen::Matrix<double, Eigen::Dynamic, 3> rest;  // their rest centroids
   Eigen::RowVector3d lo, hi;                      // the rest bbox
   Motion motion;
-  std::unique_ptr<deform::Solver> solver;         // handles set, in motion.setup.handles order
+  std::unique_ptr<deform::Solver> solver;  // handles set, in motion.setup.handles order
 };
 
 // Empty when the sample mesh NAME.off is there, else why the test skips.

@@ -31,13 +31,15 @@ struct ToolRun {
 ToolRun run(const std::string& arguments, const std::string& environment = "") {
   // Mesa keeps allocations for the life of the process: under ASan builds, LeakSanitizer would
   // fail the tool at exit for them.
-  const std::string command = fmt::format("{} EGL_LOG_LEVEL=fatal ASAN_OPTIONS=detect_leaks=0 {} {} 2>&1",
-                                          environment, MIMIC_TOOL, arguments);
+  const std::string command =
+      fmt::format("{} EGL_LOG_LEVEL=fatal ASAN_OPTIONS=detect_leaks=0 {} {} 2>&1", environment,
+                  MIMIC_TOOL, arguments);
   ToolRun r;
   FILE* pipe = popen(command.c_str(), "r");
   if (pipe == nullptr) return r;
   char buffer[512];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) r.output.append(buffer, n);
+  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;)
+    r.output.append(buffer, n);
   const int status = pclose(pipe);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
@@ -71,11 +73,11 @@ std::string header() {
 // out sideways and up (camera mm: x to the sensor's left = the visitor's right, y up).
 std::string skeleton_line(int frame, double raise) {
   double joints[kJointCount][3] = {
-      {0, -100, 2500},   {0, 0, 2500},      {0, 350, 2500},      {0, 520, 2500},
-      {-180, 300, 2500}, {-220, 50, 2500},  {-240, -180, 2500},  {-250, -260, 2500},
-      {180, 300, 2500},  {220, 50, 2500},   {240, -180, 2500},   {250, -260, 2500},
+      {0, -100, 2500},    {0, 0, 2500},       {0, 350, 2500},     {0, 520, 2500},
+      {-180, 300, 2500},  {-220, 50, 2500},   {-240, -180, 2500}, {-250, -260, 2500},
+      {180, 300, 2500},   {220, 50, 2500},    {240, -180, 2500},  {250, -260, 2500},
       {-100, -150, 2500}, {-110, -550, 2500}, {-110, -950, 2500}, {-110, -1000, 2420},
-      {100, -150, 2500}, {110, -550, 2500}, {110, -950, 2500},   {110, -1000, 2420}};
+      {100, -150, 2500},  {110, -550, 2500},  {110, -950, 2500},  {110, -1000, 2420}};
   // Right elbow, wrist, hand swing up about the right shoulder.
   for (int j : {9, 10, 11}) {
     const double length = std::hypot(joints[j][0] - 180, joints[j][1] - 300);
@@ -93,10 +95,11 @@ const std::string kArmadillo = std::string(MIMIC_SOURCE_DIR) + "/configs/charact
 TEST_F(CmdRender, BadTruthLineNamesFileAndLine) {
   const fs::path csv = write("truth.csv", header() + skeleton_line(0, 0) + "1,2000,3.0\n");
   const ToolRun r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, csv.string(),
-                                (dir_ / "frames").string()));
+                                    (dir_ / "frames").string()));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(csv.string() + ":3: expected 62 comma-separated values"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
 }
 
 TEST_F(CmdRender, BadTruthValueNamesTheJointColumn) {
@@ -107,17 +110,18 @@ TEST_F(CmdRender, BadTruthValueNamesTheJointColumn) {
   line.replace(at, line.find(',', at) - at, "12.5mm");
   const fs::path csv = write("truth.csv", header() + skeleton_line(0, 0) + line);
   const ToolRun r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, csv.string(),
-                                (dir_ / "frames").string()));
+                                    (dir_ / "frames").string()));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(csv.string() + ":3: HandLeft_y: expected a coordinate in mm"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   EXPECT_NE(r.output.find("'12.5mm'"), std::string::npos) << r.output;
 }
 
 TEST_F(CmdRender, BadTruthHeaderAndOrder) {
   const fs::path bad_header = write("header.csv", "frame,time\n" + skeleton_line(0, 0));
-  ToolRun r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, bad_header.string(),
-                          dir_.string()));
+  ToolRun r = run(
+      fmt::format("render {} --truth {} -o {}/", kArmadillo, bad_header.string(), dir_.string()));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(bad_header.string() + ":1: expected the header"), std::string::npos)
       << r.output;
@@ -125,7 +129,8 @@ TEST_F(CmdRender, BadTruthHeaderAndOrder) {
   r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, order.string(), dir_.string()));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(order.string() + ":3: frame: frame 2 does not follow frame 4"),
-            std::string::npos) << r.output;
+            std::string::npos)
+      << r.output;
   const fs::path empty = write("empty.csv", header());
   r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, empty.string(), dir_.string()));
   EXPECT_NE(r.status, 0);
@@ -135,13 +140,12 @@ TEST_F(CmdRender, BadTruthHeaderAndOrder) {
 TEST_F(CmdRender, BadArguments) {
   const fs::path csv = write("truth.csv", header() + skeleton_line(0, 0));
   ToolRun r = run(fmt::format("render {} --truth {} -o {}", kArmadillo, csv.string(),
-                          (dir_ / "one.png").string()));
+                              (dir_ / "one.png").string()));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("--truth renders a sequence"), std::string::npos) << r.output;
   r = run(fmt::format("render {} --size 640by480 -o {}", kArmadillo, (dir_ / "a.png").string()));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("--size: '640by480' is not WIDTHxHEIGHT"), std::string::npos)
-      << r.output;
+  EXPECT_NE(r.output.find("--size: '640by480' is not WIDTHxHEIGHT"), std::string::npos) << r.output;
   r = run(fmt::format("render {} -o {}", kArmadillo, (dir_ / "a.jpg").string()));
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find("neither a .png file nor a directory"), std::string::npos) << r.output;
@@ -155,8 +159,8 @@ TEST_F(CmdRender, BadArguments) {
 TEST_F(CmdRender, TruthSequenceMovesTheCharacter) {
   const fs::path man = fs::path(MIMIC_SAMPLES_DIR) / "meshes" / "man.off";
   if (!fs::exists(man)) GTEST_SKIP() << "sample mesh man.off not fetched";
-  const std::string environment = fmt::format("MIMIC_SAMPLES={} MIMIC_CACHE={}", MIMIC_SAMPLES_DIR,
-                                              dir_.string());
+  const std::string environment =
+      fmt::format("MIMIC_SAMPLES={} MIMIC_CACHE={}", MIMIC_SAMPLES_DIR, dir_.string());
   ToolRun r = run(fmt::format("bake {} -o {}", man.string(), (dir_ / "man.cache").string()));
   ASSERT_EQ(r.status, 0) << r.output;
   const std::string character = std::string(MIMIC_SOURCE_DIR) + "/configs/characters/man.toml";

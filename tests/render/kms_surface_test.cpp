@@ -41,7 +41,8 @@ TEST(KmsSurface, NamedCardMissingIsAClearError) {
   options.device = "/dev/dri/card0";
   const std::string message = error_of(options);
   EXPECT_NE(message.find("/dev/dri/card0: cannot open the DRM card: No such file or directory"),
-            std::string::npos) << message;
+            std::string::npos)
+      << message;
 }
 
 TEST(KmsSurface, NotAModeSettingDevice) {
@@ -53,8 +54,10 @@ TEST(KmsSurface, NotAModeSettingDevice) {
 }
 
 TEST(KmsModes, PreferredUnlessTheConfigNamesAnOfferedMode) {
-  const ModeInfo modes[] = {{3840, 2160, 30, false}, {1920, 1080, 60, true},
-                            {1920, 1080, 50, false}, {1280, 720, 60, false},
+  const ModeInfo modes[] = {{3840, 2160, 30, false},
+                            {1920, 1080, 60, true},
+                            {1920, 1080, 50, false},
+                            {1280, 720, 60, false},
                             {1280, 720, 50, false}};
   EXPECT_EQ(choose_mode(modes, 5, KmsOptions{}), 1);
   KmsOptions options;

@@ -21,10 +21,10 @@ namespace mimic::render::testing {
 
 // A mesh with its blend skin; the skin's spans point into the vectors here.
 struct SkinnedMesh {
-  std::vector<float> rest;             // #V by 3
-  std::vector<std::int32_t> faces;     // #F by 3
-  std::vector<std::uint16_t> index;    // #V by K
-  std::vector<float> weight;           // #V by K
+  std::vector<float> rest;           // #V by 3
+  std::vector<std::int32_t> faces;   // #F by 3
+  std::vector<std::uint16_t> index;  // #V by K
+  std::vector<float> weight;         // #V by K
   int slots = 0;
   int transforms = 0;
   Eigen::Vector3f up = Eigen::Vector3f::UnitY();

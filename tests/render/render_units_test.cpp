@@ -2,8 +2,8 @@
 #include <cmath>
 #include <filesystem>
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include "firmware/render/framing.hpp"
 #include "firmware/render/image_compare.hpp"
@@ -84,7 +84,8 @@ TEST(Framing, UprightOnTheFloorAndCentred) {
   // A box 2 wide, 4 tall along model z, from z = 1 to 5.
   std::vector<float> rest;
   for (int i = 0; i < 8; ++i)
-    rest.insert(rest.end(), {(i & 1) ? 1.0f : -1.0f, (i & 2) ? 0.5f : -0.5f, (i & 4) ? 5.0f : 1.0f});
+    rest.insert(rest.end(),
+                {(i & 1) ? 1.0f : -1.0f, (i & 2) ? 0.5f : -0.5f, (i & 4) ? 5.0f : 1.0f});
   const Eigen::Matrix3f o = orientation_from(Eigen::Vector3f::UnitZ(), -Eigen::Vector3f::UnitY());
   const Framing f = frame_character(rest, o, 16.0f / 9.0f);
   EXPECT_NEAR(f.extent.y(), 4.0f, 1e-5f);

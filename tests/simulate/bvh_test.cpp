@@ -17,20 +17,26 @@ namespace mimic::simulate {
 namespace {
 using ::testing::HasSubstr;
 
-std::string describe(const KinectMapping& m, Joint j) { return m.description[index(j)]; }
+std::string describe(const KinectMapping& m, Joint j) {
+  return m.description[index(j)];
+}
 
 // One joint block: name, offset, rotation channels, children.
 std::string joint(const std::string& name, const std::string& offset, const std::string& children,
                   bool root = false) {
-  return fmt::format("{} {}\n{{\n OFFSET {}\n CHANNELS {}\n{}}}\n", root ? "ROOT" : "JOINT", name, offset,
+  return fmt::format("{} {}\n{{\n OFFSET {}\n CHANNELS {}\n{}}}\n", root ? "ROOT" : "JOINT", name,
+                     offset,
                      root ? "6 Xposition Yposition Zposition Zrotation Xrotation Yrotation"
                           : "3 Zrotation Xrotation Yrotation",
                      children);
 }
-std::string end_site(const std::string& offset) { return fmt::format("End Site\n{{\n OFFSET {}\n}}\n", offset); }
+std::string end_site(const std::string& offset) {
+  return fmt::format("End Site\n{{\n OFFSET {}\n}}\n", offset);
+}
 
 std::string with_motion(const std::string& hierarchy, int channels, int frames, double frame_time) {
-  std::string s = "HIERARCHY\n" + hierarchy + fmt::format("MOTION\nFrames: {}\nFrame Time: {}\n", frames, frame_time);
+  std::string s = "HIERARCHY\n" + hierarchy +
+                  fmt::format("MOTION\nFrames: {}\nFrame Time: {}\n", frames, frame_time);
   for (int f = 0; f < frames; ++f) {
     for (int c = 0; c < channels; ++c) s += c == 1 ? "90 " : "0 ";  // hips 90 units up
     s += "\n";
@@ -47,19 +53,24 @@ std::string mixamo_skeleton() {
                  joint(p + "Arm", fmt::format("{} 0 0", sx * 12),
                        joint(p + "ForeArm", fmt::format("{} 0 0", sx * 27),
                              joint(p + "Hand", fmt::format("{} 0 0", sx * 25),
-                                   joint(p + "HandIndex1", fmt::format("{} 0 2", sx * 9), end_site(fmt::format("{} 0 0", sx * 4))) +
-                                       joint(p + "HandThumb1", fmt::format("{} 0 3", sx * 3), end_site(fmt::format("{} 0 2", sx * 3)))))));
+                                   joint(p + "HandIndex1", fmt::format("{} 0 2", sx * 9),
+                                         end_site(fmt::format("{} 0 0", sx * 4))) +
+                                       joint(p + "HandThumb1", fmt::format("{} 0 3", sx * 3),
+                                             end_site(fmt::format("{} 0 2", sx * 3)))))));
   };
   auto leg = [](const std::string& side, double sx) {
     const std::string p = "mixamorig:" + side;
-    return joint(p + "UpLeg", fmt::format("{} -6 0", sx * 9),
-                 joint(p + "Leg", "0 -42 0",
-                       joint(p + "Foot", "0 -41 0", joint(p + "ToeBase", "0 -7 12", end_site("0 0 5")))));
+    return joint(
+        p + "UpLeg", fmt::format("{} -6 0", sx * 9),
+        joint(p + "Leg", "0 -42 0",
+              joint(p + "Foot", "0 -41 0", joint(p + "ToeBase", "0 -7 12", end_site("0 0 5")))));
   };
-  const std::string head = joint("mixamorig:Neck", "0 14 0", joint("mixamorig:Head", "0 9 0", end_site("0 18 0")));
+  const std::string head =
+      joint("mixamorig:Neck", "0 14 0", joint("mixamorig:Head", "0 9 0", end_site("0 18 0")));
   const std::string spine =
       joint("mixamorig:Spine", "0 10 0",
-            joint("mixamorig:Spine1", "0 12 0", joint("mixamorig:Spine2", "0 13 0", head + arm("Left", 1) + arm("Right", -1))));
+            joint("mixamorig:Spine1", "0 12 0",
+                  joint("mixamorig:Spine2", "0 13 0", head + arm("Left", 1) + arm("Right", -1))));
   return joint("mixamorig:Hips", "0 0 0", spine + leg("Left", 1) + leg("Right", -1), true);
 }
 constexpr int kMixamoChannels = 6 + 3 * 25;
@@ -109,7 +120,8 @@ TEST(Bvh, MapsTheMotionBuilderConventionOfBoxingToes) {
 }
 
 TEST(Bvh, MapsAMixamoSkeletonAndPlacesTheSpineGeometrically) {
-  const BvhClip clip = parse_bvh(with_motion(mixamo_skeleton(), kMixamoChannels, 3, 1.0 / 30), "mixamo.bvh");
+  const BvhClip clip =
+      parse_bvh(with_motion(mixamo_skeleton(), kMixamoChannels, 3, 1.0 / 30), "mixamo.bvh");
   const KinectMapping m = map_to_kinect(clip);
   EXPECT_EQ(describe(m, Joint::ShoulderLeft), "mixamorig:LeftArm");
   EXPECT_EQ(describe(m, Joint::ElbowRight), "mixamorig:RightForeArm");
@@ -135,10 +147,15 @@ TEST(Bvh, MapsBipedSideLettersAndUnderscoreSuffixes) {
       "pelvis", "0 0 0",
       joint("spine_01", "0 20 0",
             joint("neck_01", "0 25 0", joint("head", "0 10 0", end_site("0 20 0"))) +
-                joint("L_UpperArm", "15 22 0", joint("forearm_l", "28 0 0", joint("hand_l", "26 0 0", end_site("15 0 0")))) +
-                joint("R_UpperArm", "-15 22 0", joint("forearm_r", "-28 0 0", joint("hand_r", "-26 0 0", end_site("-15 0 0"))))) +
-          joint("L_Thigh", "9 -5 0", joint("L_Calf", "0 -42 0", joint("L_Foot", "0 -41 0", end_site("0 -5 14")))) +
-          joint("R_Thigh", "-9 -5 0", joint("R_Calf", "0 -42 0", joint("R_Foot", "0 -41 0", end_site("0 -5 14")))),
+                joint("L_UpperArm", "15 22 0",
+                      joint("forearm_l", "28 0 0", joint("hand_l", "26 0 0", end_site("15 0 0")))) +
+                joint("R_UpperArm", "-15 22 0",
+                      joint("forearm_r", "-28 0 0",
+                            joint("hand_r", "-26 0 0", end_site("-15 0 0"))))) +
+          joint("L_Thigh", "9 -5 0",
+                joint("L_Calf", "0 -42 0", joint("L_Foot", "0 -41 0", end_site("0 -5 14")))) +
+          joint("R_Thigh", "-9 -5 0",
+                joint("R_Calf", "0 -42 0", joint("R_Foot", "0 -41 0", end_site("0 -5 14")))),
       true);
   const KinectMapping m = map_to_kinect(parse_bvh(with_motion(h, 6 + 3 * 15, 2, 0.04), "ue.bvh"));
   EXPECT_EQ(describe(m, Joint::ShoulderLeft), "L_UpperArm");
@@ -152,8 +169,10 @@ TEST(Bvh, RefusesASkeletonWithoutArmsListingWhatIsMissing) {
   const std::string h = joint(
       "Hips", "0 0 0",
       joint("Chest", "0 30 0", joint("Head", "0 30 0", end_site("0 20 0"))) +
-          joint("LeftUpLeg", "9 -5 0", joint("LeftLeg", "0 -42 0", joint("LeftFoot", "0 -41 0", end_site("0 -5 14")))) +
-          joint("RightUpLeg", "-9 -5 0", joint("RightLeg", "0 -42 0", joint("RightFoot", "0 -41 0", end_site("0 -5 14")))),
+          joint("LeftUpLeg", "9 -5 0",
+                joint("LeftLeg", "0 -42 0", joint("LeftFoot", "0 -41 0", end_site("0 -5 14")))) +
+          joint("RightUpLeg", "-9 -5 0",
+                joint("RightLeg", "0 -42 0", joint("RightFoot", "0 -41 0", end_site("0 -5 14")))),
       true);
   const BvhClip clip = parse_bvh(with_motion(h, 6 + 3 * 8, 2, 0.04), "legs-only.bvh");
   try {
@@ -182,7 +201,8 @@ TEST(Bvh, MalformedFilesNameTheLineAndWhatWasExpected) {
   std::string s = good;
   s.replace(s.find("Zrotation"), 9, "Wrotation");
   EXPECT_THAT(error_of(s), ::testing::MatchesRegex("bad.bvh:5: unknown channel 'Wrotation'.*"));
-  EXPECT_THAT(error_of(good.substr(0, good.size() - 40)), HasSubstr("the header promises 2 frames"));
+  EXPECT_THAT(error_of(good.substr(0, good.size() - 40)),
+              HasSubstr("the header promises 2 frames"));
   EXPECT_THAT(error_of(good + " 1 2 3"), HasSubstr("3 values after the last of 2 frames"));
   s = good;
   s.replace(s.find("Frame Time: 0.04"), 16, "Frame Time: -1");
@@ -196,10 +216,11 @@ TEST(Bvh, MalformedFilesNameTheLineAndWhatWasExpected) {
 
 TEST(Bvh, PoseAtAnyTimeBlendsNeighbouringFrames) {
   // A root sliding 1 unit a frame along x and turning 3 degrees a frame about y, at 120 Hz.
-  std::string s = "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition "
-                  "Zrotation Xrotation Yrotation\n JOINT Head\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Zrotation "
-                  "Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 5 0\n  }\n }\n}\nMOTION\nFrames: 121\n"
-                  "Frame Time: 0.00833333\n";
+  std::string s =
+      "HIERARCHY\nROOT Hips\n{\n OFFSET 0 0 0\n CHANNELS 6 Xposition Yposition Zposition "
+      "Zrotation Xrotation Yrotation\n JOINT Head\n {\n  OFFSET 0 10 0\n  CHANNELS 3 Zrotation "
+      "Xrotation Yrotation\n  End Site\n  {\n   OFFSET 0 5 0\n  }\n }\n}\nMOTION\nFrames: 121\n"
+      "Frame Time: 0.00833333\n";
   for (int f = 0; f < 121; ++f) s += fmt::format("{} 0 0 0 0 {} 0 0 0\n", f, 3 * f);
   const BvhClip clip = parse_bvh(s, "slide.bvh");
   EXPECT_NEAR(clip.duration(), 1.0, 1e-5);

@@ -22,11 +22,13 @@ capture::DepthStatistics recording_statistics(const std::filesystem::path& dir) 
   const capture::DumpIndex index = capture::validate_dump(dir);
   capture::DepthStatistics s;
   for (const auto& e : index.entries)
-    if (e.type == 'd') capture::accumulate_depth_statistics(capture::read_depth_file(dir / e.file), s);
+    if (e.type == 'd')
+      capture::accumulate_depth_statistics(capture::read_depth_file(dir / e.file), s);
   return s;
 }
 
-capture::DepthStatistics simulated_statistics(const char* clip_name, std::uint64_t seed, int frames) {
+capture::DepthStatistics simulated_statistics(const char* clip_name, std::uint64_t seed,
+                                              int frames) {
   const BvhClip clip = read_bvh(test::bvh_path(clip_name));
   SceneOptions o;
   o.clutter = true;
@@ -51,16 +53,18 @@ TEST(Realism, SimulatedHolesAndNoiseMatchARealKinect) {
   std::printf("%-44s %12.0f %12.0f\n", "depth edges found", sim.edge_count, real.edge_count);
   std::printf("%-44s %12.3f %12.3f\n", "edge holes on the right of near objects", sim.right_share(),
               real.right_share());
-  std::printf("%-44s %12.3f %12.3f\n", "raw disparity - 4-neighbour mean (RMS)", sim.disparity_noise(),
-              real.disparity_noise());
-  std::printf("%-44s %12.3f %12.3f\n", "holes within 3 columns of an edge", sim.edge_hole_fraction(),
-              real.edge_hole_fraction());
+  std::printf("%-44s %12.3f %12.3f\n", "raw disparity - 4-neighbour mean (RMS)",
+              sim.disparity_noise(), real.disparity_noise());
+  std::printf("%-44s %12.3f %12.3f\n", "holes within 3 columns of an edge",
+              sim.edge_hole_fraction(), real.edge_hole_fraction());
   ASSERT_GT(real.edge_count, 1000);
   ASSERT_GT(sim.edge_count, 1000);
   // Same side: both recordings' shadows fall on the same side (the real one: the left).
   EXPECT_EQ(sim.right_share() > 0.5, real.right_share() > 0.5);
   // Lopsidedness (the minority side's share) within a factor of 2.
-  auto minority = [](const capture::DepthStatistics& s) { return std::min(s.right_share(), 1 - s.right_share()); };
+  auto minority = [](const capture::DepthStatistics& s) {
+    return std::min(s.right_share(), 1 - s.right_share());
+  };
   EXPECT_LE(minority(sim), 2 * minority(real));
   EXPECT_GE(minority(sim), minority(real) / 2);
   EXPECT_LE(sim.disparity_noise(), 2 * real.disparity_noise());

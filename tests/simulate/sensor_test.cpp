@@ -67,8 +67,9 @@ TEST(DepthSensor, QuantizationStepFollowsTheDisparityFormula) {
     ASSERT_GT(values.size(), 5u) << z;
     // Every raw value in the band appears (one step at a time), and a step is 0.00307 z^2 m.
     EXPECT_EQ(*values.rbegin() - *values.begin() + 1, static_cast<int>(values.size())) << z;
-    const double step = (capture::disparity_to_mm(*values.begin()) - capture::disparity_to_mm(*values.rbegin())) /
-                        (values.size() - 1);
+    const double step =
+        (capture::disparity_to_mm(*values.begin()) - capture::disparity_to_mm(*values.rbegin())) /
+        (values.size() - 1);
     const double formula = -capture::kDisparityScale * (z / 1000) * (z / 1000) * 1000;
     EXPECT_NEAR(std::abs(step), formula, 0.06 * formula) << z;
   }

@@ -14,7 +14,9 @@ namespace mimic::simulate::test {
 inline std::filesystem::path bvh_path(const std::string& name) {
   return std::filesystem::path("/usr/share/assimp/models/BVH") / name;
 }
-inline std::filesystem::path man_path() { return std::filesystem::path(MIMIC_SAMPLES_DIR) / "meshes/man.off"; }
+inline std::filesystem::path man_path() {
+  return std::filesystem::path(MIMIC_SAMPLES_DIR) / "meshes/man.off";
+}
 inline const geometry::TriMesh& man() {
   static const geometry::TriMesh mesh = geometry::read_off(man_path());  // read once per process
   return mesh;

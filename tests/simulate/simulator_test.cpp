@@ -23,8 +23,12 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-Eigen::Vector3d at(const KinectJoints& J, Joint j) { return J.row(index(j)).transpose(); }
-double bone(const KinectJoints& J, Joint a, Joint b) { return (at(J, a) - at(J, b)).norm(); }
+Eigen::Vector3d at(const KinectJoints& J, Joint j) {
+  return J.row(index(j)).transpose();
+}
+double bone(const KinectJoints& J, Joint a, Joint b) {
+  return (at(J, a) - at(J, b)).norm();
+}
 
 TEST(BodyRig, JointsSitInsideTheBodyAtHumanProportions) {
   const BodyRig rig = rig_body(test::man(), {});
@@ -32,10 +36,14 @@ TEST(BodyRig, JointsSitInsideTheBodyAtHumanProportions) {
   EXPECT_NEAR(rig.V.col(1).maxCoeff(), H, 1.0);
   EXPECT_NEAR(rig.V.col(1).minCoeff(), 0, 1.0);
   for (int s = 0; s < 2; ++s) {
-    const Joint sh = s ? Joint::ShoulderRight : Joint::ShoulderLeft, el = s ? Joint::ElbowRight : Joint::ElbowLeft,
-                wr = s ? Joint::WristRight : Joint::WristLeft, hi = s ? Joint::HipRight : Joint::HipLeft,
-                kn = s ? Joint::KneeRight : Joint::KneeLeft, an = s ? Joint::AnkleRight : Joint::AnkleLeft;
-    EXPECT_NEAR(bone(rig.joints, sh, el) / H, 0.17, 0.055) << "upper arm " << s;  // man.off bends its left arm
+    const Joint sh = s ? Joint::ShoulderRight : Joint::ShoulderLeft,
+                el = s ? Joint::ElbowRight : Joint::ElbowLeft,
+                wr = s ? Joint::WristRight : Joint::WristLeft,
+                hi = s ? Joint::HipRight : Joint::HipLeft,
+                kn = s ? Joint::KneeRight : Joint::KneeLeft,
+                an = s ? Joint::AnkleRight : Joint::AnkleLeft;
+    EXPECT_NEAR(bone(rig.joints, sh, el) / H, 0.17, 0.055)
+        << "upper arm " << s;  // man.off bends its left arm
     EXPECT_NEAR(bone(rig.joints, el, wr) / H, 0.15, 0.04) << "forearm " << s;
     EXPECT_NEAR(bone(rig.joints, hi, kn) / H, 0.23, 0.04) << "thigh " << s;
     EXPECT_NEAR(bone(rig.joints, kn, an) / H, 0.24, 0.04) << "shin " << s;
@@ -77,7 +85,8 @@ TEST(BodyRig, SkinDoesNotTearWhenPosed) {
       for (Eigen::Index t = 0; t < rig.F.rows(); ++t)
         for (int e = 0; e < 3; ++e) {
           const int i = rig.F(t, e), j = rig.F(t, (e + 1) % 3);
-          const double rest = (rig.V.row(i) - rig.V.row(j)).norm(), posed = (out.row(i) - out.row(j)).norm();
+          const double rest = (rig.V.row(i) - rig.V.row(j)).norm(),
+                       posed = (out.row(i) - out.row(j)).norm();
           torn += posed > 50 && posed > 4 * rest;
         }
     }
@@ -88,10 +97,12 @@ TEST(BodyRig, SkinDoesNotTearWhenPosed) {
 TEST(BodyRig, RefusesOutOfRangeHeightAndGirth) {
   BodyOptions o;
   o.height_mm = 2300;
-  EXPECT_THAT([&] { rig_body(test::man(), o); }, ::testing::ThrowsMessage<Error>(HasSubstr("--height")));
+  EXPECT_THAT([&] { rig_body(test::man(), o); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("--height")));
   o.height_mm = 1700;
   o.girth = 1.5;
-  EXPECT_THAT([&] { rig_body(test::man(), o); }, ::testing::ThrowsMessage<Error>(HasSubstr("--girth")));
+  EXPECT_THAT([&] { rig_body(test::man(), o); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("--girth")));
 }
 
 // Truth over the first three seconds of each of Debian's clips, every 10th frame.
@@ -129,7 +140,8 @@ TEST_P(TruthTest, JointsArePlausible) {
     EXPECT_GT(at(f.truth, Joint::HipCenter).y(), at(f.truth, Joint::KneeLeft).y());
     // The depth image sees the body's surface just in front of its spine.
     const Eigen::Vector2d s = capture::project(sim.intrinsics(), at(f.truth, Joint::Spine));
-    const double depth = capture::disparity_to_mm(f.raw[std::lround(s.y()) * 640 + std::lround(s.x())]);
+    const double depth =
+        capture::disparity_to_mm(f.raw[std::lround(s.y()) * 640 + std::lround(s.x())]);
     EXPECT_LT(depth, at(f.truth, Joint::Spine).z()) << "frame " << k;
     EXPECT_GT(depth, at(f.truth, Joint::Spine).z() - 250) << "frame " << k;
   }
@@ -146,7 +158,8 @@ TEST_P(TruthTest, JointsArePlausible) {
   EXPECT_GE(grounded, 6) << "of 9 frames";
 }
 
-INSTANTIATE_TEST_SUITE_P(DebianClips, TruthTest, ::testing::Values("01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh"));
+INSTANTIATE_TEST_SUITE_P(DebianClips, TruthTest,
+                         ::testing::Values("01_01.bvh", "01_03.bvh", "Boxing_Toes.bvh"));
 
 TEST(Simulator, FacesTheCameraTurnsByYawAndScalesToHeight) {
   const BvhClip clip = read_bvh(test::bvh_path("01_03.bvh"));
@@ -168,7 +181,9 @@ TEST(Simulator, FacesTheCameraTurnsByYawAndScalesToHeight) {
   // Turned 90 degrees to the left: the left shoulder is the far one.
   const KinectJoints side = truth(90, 1.75);
   EXPECT_GT(at(side, Joint::ShoulderLeft).z(), at(side, Joint::ShoulderRight).z() + 200);
-  auto span = [](const KinectJoints& J) { return at(J, Joint::Head).y() - at(J, Joint::AnkleLeft).y(); };
+  auto span = [](const KinectJoints& J) {
+    return at(J, Joint::Head).y() - at(J, Joint::AnkleLeft).y();
+  };
   EXPECT_NEAR(span(truth(0, 2.0)) / span(truth(0, 1.2)), 2.0 / 1.2, 0.05);
 }
 
@@ -225,7 +240,8 @@ TEST_F(DumpTest, WritesAFakenectDumpPacedAt30HzWithTiltAndTruth) {
   std::istringstream csv(read_file(dir_ / "truth.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_THAT(line, ::testing::StartsWith("frame,timestamp,HipCenter_x,HipCenter_y,HipCenter_z,Spine_x"));
+  EXPECT_THAT(line,
+              ::testing::StartsWith("frame,timestamp,HipCenter_x,HipCenter_y,HipCenter_z,Spine_x"));
   EXPECT_THAT(line, ::testing::EndsWith("FootRight_x,FootRight_y,FootRight_z"));
   int rows = 0;
   while (std::getline(csv, line)) {
@@ -237,7 +253,8 @@ TEST_F(DumpTest, WritesAFakenectDumpPacedAt30HzWithTiltAndTruth) {
   // The tilted sensor sees the floor where the accelerometer says: rows of the image's bottom
   // hold a plane whose points lie 1.3 m below the camera along gravity.
   const auto raw = capture::read_depth_file(dir_ / depth[0]->file);
-  const Eigen::Vector3d down = -Eigen::Vector3d(0, std::cos(-10 * M_PI / 180), std::sin(-10 * M_PI / 180));
+  const Eigen::Vector3d down =
+      -Eigen::Vector3d(0, std::cos(-10 * M_PI / 180), std::sin(-10 * M_PI / 180));
   int on_floor = 0, seen = 0;
   for (int u = 20; u < 620; u += 40) {
     const int v = 470;
@@ -256,8 +273,9 @@ TEST_F(DumpTest, WritesAFakenectDumpPacedAt30HzWithTiltAndTruth) {
 
 TEST(Simulator, FindsTheBodyMeshOrSaysWhereItLooked) {
   EXPECT_EQ(find_body_mesh(test::man_path().string()), test::man_path());
-  EXPECT_THAT([] { find_body_mesh("/nonexistent/body.off"); },
-              ::testing::ThrowsMessage<Error>(HasSubstr("--body: /nonexistent/body.off: no such file")));
+  EXPECT_THAT(
+      [] { find_body_mesh("/nonexistent/body.off"); },
+      ::testing::ThrowsMessage<Error>(HasSubstr("--body: /nonexistent/body.off: no such file")));
   // The default is the build's samples (this test runs in that build).
   ::unsetenv("MIMIC_BODY_MESH");
   EXPECT_TRUE(fs::equivalent(find_body_mesh(""), test::man_path()));

@@ -40,7 +40,8 @@ TEST(RotationFit, WarmStartedIterationReachesThePolarRotation) {
   std::srand(7);
   for (int trial = 0; trial < 50; ++trial) {
     const Eigen::Quaterniond truth = Eigen::Quaterniond::UnitRandom();
-    const Eigen::Vector3d stretch = Eigen::Vector3d::Constant(1.0) + 0.3 * Eigen::Vector3d::Random().cwiseAbs();
+    const Eigen::Vector3d stretch =
+        Eigen::Vector3d::Constant(1.0) + 0.3 * Eigen::Vector3d::Random().cwiseAbs();
     const Eigen::Matrix3d A = truth.toRotationMatrix() * stretch.asDiagonal();
     const Eigen::Matrix3d exact = fit_rotation(A);
     Eigen::Quaterniond q = Eigen::Quaterniond::Identity();

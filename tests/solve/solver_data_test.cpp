@@ -78,7 +78,8 @@ TEST_F(SolverData_, PaperMatricesMatchTheSparseProducts) {
       if (std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
       seen.push_back(g);
       const int f = space_.crossed(c);
-      for (int e = 0; e < 3; ++e) add_edge(B, mesh_, mesh_.F(f, e), mesh_.F(f, (e + 1) % 3), g, 1.0);
+      for (int e = 0; e < 3; ++e)
+        add_edge(B, mesh_, mesh_.F(f, e), mesh_.F(f, (e + 1) % 3), g, 1.0);
     }
   }
   const RowMatrixXd A0 = RowMatrixXd(Sparse(LW.transpose() * LW)) * scale;

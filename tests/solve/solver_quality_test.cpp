@@ -1,8 +1,8 @@
 // Quality of the reduced solvers against the converged full ARAP solve on the sample characters
-// (issue 2 targets, `arap` solver: arap_energy_ratio <= 2.5 (met on man and diplodocus, not on armadillo: see the bounds below),
-// handle_residual <= 0.005, folded_fraction <= 0.0005 over the scripted poses; `paper`: figures
-// recorded, and the arap solver must beat it).
-// Label "slow": each mesh is baked and its references converge once (then they are cached in
+// (issue 2 targets, `arap` solver: arap_energy_ratio <= 2.5 (met on man and diplodocus, not on
+// armadillo: see the bounds below), handle_residual <= 0.005, folded_fraction <= 0.0005 over the
+// scripted poses; `paper`: figures recorded, and the arap solver must beat it). Label "slow": each
+// mesh is baked and its references converge once (then they are cached in
 // <build>/tests/solve/reference). Needs <build>/samples/meshes; skips with a message without.
 #include <gtest/gtest.h>
 
@@ -33,7 +33,9 @@ struct Sample {
 };
 
 // gtest prints a parameter in the test's listing; without this it dumps the struct's bytes.
-void PrintTo(const Sample& sample, std::ostream* os) { *os << sample.name; }
+void PrintTo(const Sample& sample, std::ostream* os) {
+  *os << sample.name;
+}
 
 class SampleQuality : public ::testing::TestWithParam<Sample> {};
 

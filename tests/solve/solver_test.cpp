@@ -26,8 +26,7 @@ class Solvers : public ::testing::TestWithParam<const char*> {
  protected:
   static void SetUpTestSuite() {
     mesh_ = new geometry::TriMesh(testing::elongated_sphere(4));
-    path_ = new std::filesystem::path(std::filesystem::path(MIMIC_BINARY_DIR) / "tests" /
-                                      "solve" /
+    path_ = new std::filesystem::path(std::filesystem::path(MIMIC_BINARY_DIR) / "tests" / "solve" /
                                       ("ellipsoid-test-" + std::to_string(getpid()) + ".mimic"));
     std::filesystem::create_directories(path_->parent_path());
     bake(*mesh_, ReducedSpaceOptions{}, 1234, *path_);

@@ -8,9 +8,9 @@ namespace mimic::testing {
 
 geometry::TriMesh elongated_sphere(int subdivisions) {
   const double t = (1.0 + std::sqrt(5.0)) / 2.0;
-  std::vector<Eigen::RowVector3d> V = {{-1, t, 0}, {1, t, 0},  {-1, -t, 0}, {1, -t, 0},
-                                       {0, -1, t}, {0, 1, t},  {0, -1, -t}, {0, 1, -t},
-                                       {t, 0, -1}, {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+  std::vector<Eigen::RowVector3d> V = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0},
+                                       {0, -1, t}, {0, 1, t}, {0, -1, -t}, {0, 1, -t},
+                                       {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
   std::vector<Eigen::RowVector3i> F = {{0, 11, 5}, {0, 5, 1},  {0, 1, 7},   {0, 7, 10}, {0, 10, 11},
                                        {1, 5, 9},  {5, 11, 4}, {11, 10, 2}, {10, 7, 6}, {7, 1, 8},
                                        {3, 9, 4},  {3, 4, 2},  {3, 2, 6},   {3, 6, 8},  {3, 8, 9},
@@ -46,7 +46,8 @@ geometry::TriMesh elongated_sphere(int subdivisions) {
 }
 
 std::filesystem::path sample_mesh(const std::string& name) {
-  const std::filesystem::path p = std::filesystem::path(MIMIC_SAMPLES_DIR) / "meshes" / (name + ".off");
+  const std::filesystem::path p =
+      std::filesystem::path(MIMIC_SAMPLES_DIR) / "meshes" / (name + ".off");
   return std::filesystem::exists(p) ? p : std::filesystem::path{};
 }
 
