@@ -6,6 +6,7 @@
 // away from the sensor (towards the visitor), y up, x to the sensor's left. From a depth pixel
 // (u, v) with depth z: x = (cx - u) z / fx, y = (cy - v) z / fy (capture/sensor_model.hpp).
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string_view>
@@ -58,7 +59,7 @@ inline constexpr int index(Joint j) {
 }
 
 inline std::optional<Joint> joint_from_name(std::string_view name) {
-  for (int j = 0; j < kJointCount; ++j)
+  for (std::size_t j = 0; j < kJointNames.size(); ++j)
     if (kJointNames[j] == name) return static_cast<Joint>(j);
   return std::nullopt;
 }

@@ -2,12 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <queue>
 
 #include <fmt/format.h>
 #include <Eigen/Geometry>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 
 namespace mimic::simulate {
 namespace {
@@ -66,21 +68,29 @@ Vertices canonical_vertices(const geometry::TriMesh& mesh, double height_mm) {
 }
 
 // Surface distances from one vertex along the mesh's edges (Dijkstra), and each vertex's
-// predecessor on its shortest path.
+// predecessor on its shortest path (-1: none), per vertex as V's rows are.
+//   distance  #V
+//   previous  #V
 struct Geodesic {
-  std::vector<double> distance;
-  std::vector<int> previous;
+  Eigen::VectorXd distance;
+  Eigen::VectorXi previous;
 };
 
-Geodesic geodesic_from(const Vertices& V, const geometry::Faces& F, int source) {
-  const auto n = static_cast<std::size_t>(V.rows());
-  std::vector<std::vector<int>> adjacent(n);
+// The vertices sharing an edge with each vertex (#V lists), in F's order.
+std::vector<std::vector<int>> vertex_neighbours(Eigen::Index vertex_count,
+                                                const geometry::Faces& F) {
+  std::vector<std::vector<int>> adjacent(to_size(vertex_count));
   for (Eigen::Index f = 0; f < F.rows(); ++f)
     for (int k = 0; k < 3; ++k) {
-      adjacent[F(f, k)].push_back(F(f, (k + 1) % 3));
-      adjacent[F(f, (k + 1) % 3)].push_back(F(f, k));
+      adjacent[to_size(F(f, k))].push_back(F(f, (k + 1) % 3));
+      adjacent[to_size(F(f, (k + 1) % 3))].push_back(F(f, k));
     }
-  Geodesic g{std::vector<double>(n, 1e300), std::vector<int>(n, -1)};
+  return adjacent;
+}
+
+Geodesic geodesic_from(const Vertices& V, const geometry::Faces& F, int source) {
+  const std::vector<std::vector<int>> adjacent = vertex_neighbours(V.rows(), F);
+  Geodesic g{Eigen::VectorXd::Constant(V.rows(), 1e300), Eigen::VectorXi::Constant(V.rows(), -1)};
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
   g.distance[source] = 0;
@@ -89,7 +99,7 @@ Geodesic geodesic_from(const Vertices& V, const geometry::Faces& F, int source) 
     const auto [d, i] = queue.top();
     queue.pop();
     if (d > g.distance[i]) continue;
-    for (const int j : adjacent[i]) {
+    for (const int j : adjacent[to_size(i)]) {
       const double dj = d + (V.row(i) - V.row(j)).norm();
       if (dj < g.distance[j]) g.distance[j] = dj, g.previous[j] = i, queue.push({dj, j});
     }
@@ -100,7 +110,7 @@ Geodesic geodesic_from(const Vertices& V, const geometry::Faces& F, int source) 
 // Centroid of the vertices inside a sphere (the point moves towards the middle of a limb); with
 // `g`, only vertices whose surface distance is within `radius` of `g_near` (the same limb).
 Vec3 local_centroid(const Vertices& V, Vec3 p, double radius, int iterations, double side = 0,
-                    const std::vector<double>* g = nullptr, double g_near = 0) {
+                    const Eigen::VectorXd* g = nullptr, double g_near = 0) {
   for (int it = 0; it < iterations; ++it) {
     Vec3 sum = Vec3::Zero();
     int n = 0;
@@ -215,8 +225,11 @@ Vertices vertex_normals(const Vertices& V, const geometry::Faces& F) {
 // bone's own range (its joints' nearest vertices', widened by `margin`): a hand resting on the hip
 // is near the hip's vertices in space but far from them along the surface.
 void weigh(BodyRig& rig, const Geodesic& G, double margin) {
+  // Per joint (or the bone ending there), indexed as the columns of W below.
+  using PerJoint = Eigen::Array<double, kJointCount, 1>;
+  using JointFlags = Eigen::Array<bool, kJointCount, 1>;
   const Vertices N = vertex_normals(rig.V, rig.F);
-  std::array<double, kJointCount> g_joint{};
+  PerJoint g_joint = PerJoint::Zero();
   for (int j = 0; j < kJointCount; ++j) {
     Eigen::Index nearest = 0;
     (rig.V.rowwise() - rig.joints.row(j)).rowwise().squaredNorm().minCoeff(&nearest);
@@ -227,15 +240,16 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
   for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
     const Vec3 p = rig.V.row(i), n = N.row(i);
     // Distances to the bones whose surface-distance range admits this vertex.
-    std::array<double, kJointCount> d{};
-    std::array<bool, kJointCount> visible{};
+    PerJoint d = PerJoint::Zero();
+    JointFlags visible = JointFlags::Constant(false);
     double nearest = 1e300;
     int b_nearest = -1;
     for (int b = 1; b < kJointCount; ++b) {
       d[b] = 1e300;
-      const double g = G.distance[i], g0 = g_joint[kJointParent[b]], g1 = g_joint[b];
+      const int parent = kJointParent[to_size(b)];
+      const double g = G.distance[i], g0 = g_joint[parent], g1 = g_joint[b];
       if (g < std::min(g0, g1) - margin || g > std::max(g0, g1) + margin) continue;
-      const Vec3 a = rig.joints.row(kJointParent[b]), c = rig.joints.row(b);
+      const Vec3 a = rig.joints.row(parent), c = rig.joints.row(b);
       const Vec3 r = p - (a + segment_t(p, a, c) * (c - a));
       d[b] = r.norm();
       visible[b] = r.dot(n) >= -0.2 * d[b];  // else the bone lies beyond this vertex's own surface
@@ -243,7 +257,7 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
     }
     if (b_nearest < 0) {  // off every range (a stray part): the nearest bone in space
       for (int b = 1; b < kJointCount; ++b) {
-        const Vec3 a = rig.joints.row(kJointParent[b]), c = rig.joints.row(b);
+        const Vec3 a = rig.joints.row(kJointParent[to_size(b)]), c = rig.joints.row(b);
         d[b] = (p - (a + segment_t(p, a, c) * (c - a))).norm();
         if (b_nearest < 0 || d[b] < nearest) nearest = d[b], b_nearest = b;
       }
@@ -268,37 +282,34 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
   // Where neighbouring vertices chose different pairs of bones the skin would tear when posed:
   // average each vertex's weights with its neighbours' along the surface a few times (so a hand
   // resting on the hip still shares nothing with it), then keep the kInfluences largest.
-  std::vector<std::vector<int>> adjacent(rig.V.rows());
-  for (Eigen::Index f = 0; f < rig.F.rows(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      adjacent[rig.F(f, k)].push_back(rig.F(f, (k + 1) % 3));
-      adjacent[rig.F(f, (k + 1) % 3)].push_back(rig.F(f, k));
-    }
+  const std::vector<std::vector<int>> adjacent = vertex_neighbours(rig.V.rows(), rig.F);
   Eigen::MatrixXf next(W.rows(), W.cols());
   for (int iteration = 0; iteration < kSmoothingIterations; ++iteration) {
     for (Eigen::Index i = 0; i < W.rows(); ++i) {
+      const std::vector<int>& around = adjacent[to_size(i)];
       Eigen::RowVectorXf mean = Eigen::RowVectorXf::Zero(kJointCount);
-      for (const int j : adjacent[i]) mean += W.row(j);
-      next.row(i) = adjacent[i].empty()
-                        ? W.row(i)
-                        : (0.5f * W.row(i) + 0.5f * mean / adjacent[i].size()).eval();
+      for (const int j : around) mean += W.row(j);
+      next.row(i) =
+          around.empty() ? W.row(i) : (0.5f * W.row(i) + 0.5f * mean / around.size()).eval();
     }
     W.swap(next);
   }
-  rig.bone.resize(rig.V.rows());
-  rig.weight.resize(rig.V.rows());
+  rig.bone.resize(to_size(rig.V.rows()));
+  rig.weight.resize(to_size(rig.V.rows()));
   for (Eigen::Index i = 0; i < W.rows(); ++i) {
     std::array<int, kJointCount> order;
-    for (int b = 0; b < kJointCount; ++b) order[b] = b;
+    std::iota(order.begin(), order.end(), 0);
     std::partial_sort(order.begin(), order.begin() + kInfluences, order.end(),
                       [&](int a, int b) { return W(i, a) > W(i, b); });
     float sum = 0;
-    for (int k = 0; k < kInfluences; ++k) sum += W(i, order[k]);
-    for (int k = 0; k < kInfluences; ++k) {
+    for (std::size_t k = 0; k < kInfluences; ++k) sum += W(i, order[k]);
+    auto& bone = rig.bone[to_size(i)];
+    auto& weight = rig.weight[to_size(i)];
+    for (std::size_t k = 0; k < kInfluences; ++k) {
       // Bone 0 (HipCenter's self-loop) never carries weight; an unused slot points at bone 1.
       const bool used = W(i, order[k]) > 0 && order[k] > 0;
-      rig.bone[i][k] = static_cast<std::uint8_t>(used ? order[k] : 1);
-      rig.weight[i][k] = used ? W(i, order[k]) / sum : 0.0f;
+      bone[k] = static_cast<std::uint8_t>(used ? order[k] : 1);
+      weight[k] = used ? W(i, order[k]) / sum : 0.0f;
     }
   }
 }
@@ -306,7 +317,7 @@ void weigh(BodyRig& rig, const Geodesic& G, double margin) {
 void apply_girth(BodyRig& rig, double girth) {
   if (girth == 1.0) return;
   for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
-    const int b = rig.bone[i][0];
+    const std::uint8_t b = rig.bone[to_size(i)][0];
     const Vec3 a = rig.joints.row(kJointParent[b]), c = rig.joints.row(b), p = rig.V.row(i);
     const Vec3 q = a + segment_t(p, a, c) * (c - a);
     rig.V.row(i) = (q + girth * (p - q)).transpose();
@@ -378,7 +389,7 @@ RigPose pose_rig(const BodyRig& rig, const KinectJoints& T) {
   pose.rotation[0] = pelvis;
   pose.joints.row(0) = T.row(0);
   for (int j = 1; j < kJointCount; ++j) {
-    const int p = kJointParent[j];
+    const int p = kJointParent[to_size(j)];
     // The frame this bone swings from: the pelvis or chest for bones leaving the torso's joints,
     // else the parent bone's rotation.
     Eigen::Matrix3d base;
@@ -387,11 +398,12 @@ RigPose pose_rig(const BodyRig& rig, const KinectJoints& T) {
     else if (p == index(Joint::Spine) || p == index(Joint::ShoulderCenter))
       base = chest;
     else
-      base = pose.rotation[p];
+      base = pose.rotation[to_size(p)];
     const Vec3 rest = Vec3(R0.row(j)) - Vec3(R0.row(p));
     const Vec3 target = Vec3(T.row(j)) - Vec3(T.row(p));
-    pose.rotation[j] = min_arc(base * rest, target) * base;
-    pose.joints.row(j) = pose.joints.row(p) + (pose.rotation[j] * rest).transpose();
+    Eigen::Matrix3d& rotation = pose.rotation[to_size(j)];
+    rotation = min_arc(base * rest, target) * base;
+    pose.joints.row(j) = pose.joints.row(p) + (rotation * rest).transpose();
   }
   return pose;
 }
@@ -400,17 +412,17 @@ void skin(const BodyRig& rig, const RigPose& pose, Vertices& out) {
   out.resize(rig.V.rows(), 3);
   // Per bone: x' = R (x - rest parent) + posed parent, as a 3x4 affine map.
   std::array<Eigen::Matrix<double, 3, 4>, kJointCount> M;
-  for (int b = 1; b < kJointCount; ++b) {
+  for (std::size_t b = 1; b < kJointCount; ++b) {
     const int p = kJointParent[b];
     M[b].leftCols<3>() = pose.rotation[b];
     M[b].col(3) = Vec3(pose.joints.row(p)) - pose.rotation[b] * Vec3(rig.joints.row(p));
   }
   for (Eigen::Index i = 0; i < rig.V.rows(); ++i) {
     const Eigen::Vector4d x(rig.V(i, 0), rig.V(i, 1), rig.V(i, 2), 1.0);
-    const auto& b = rig.bone[i];
-    const auto& w = rig.weight[i];
+    const auto& b = rig.bone[to_size(i)];
+    const auto& w = rig.weight[to_size(i)];
     Eigen::Vector3d y = Eigen::Vector3d::Zero();
-    for (int k = 0; k < kInfluences; ++k)
+    for (std::size_t k = 0; k < kInfluences; ++k)
       if (w[k] > 0) y += w[k] * (M[b[k]] * x);
     out.row(i) = y.transpose();
   }

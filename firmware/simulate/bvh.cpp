@@ -8,6 +8,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 
 namespace mimic::simulate {
@@ -53,8 +54,8 @@ class Parser {
     const Token& root = next();
     if (lower(root.text) != "root") fail(root, "expected ROOT, found '" + root.text + "'");
     parse_joint(clip, -1, false);
-    int channels = 0;
-    for (const BvhJoint& j : clip.joints) channels += static_cast<int>(j.channels.size());
+    std::size_t channels = 0;
+    for (const BvhJoint& j : clip.joints) channels += j.channels.size();
     expect("MOTION");
     expect("Frames:");
     const Token& frames_tok = next();
@@ -68,17 +69,17 @@ class Parser {
     if (!(clip.frame_time > 0 && clip.frame_time < 10)) fail(ft, "frame time must be in (0, 10) s");
     const auto n = static_cast<Eigen::Index>(frames);
     const std::size_t available = tokens_.size() - pos_;
-    if (available < static_cast<std::size_t>(n) * channels) {
-      const int complete = channels ? static_cast<int>(available / channels) : 0;
+    if (available < to_size(n) * channels) {
+      const std::size_t complete = channels ? available / channels : 0;
       const int line = pos_ < tokens_.size() ? tokens_.back().line : ft.line;
       throw Error(
           fmt::format("{}:{}: the header promises {} frames of {} values, the file holds "
                       "{} complete frames",
                       name_, line, n, channels, complete));
     }
-    clip.motion.resize(n, channels);
+    clip.motion.resize(n, static_cast<Eigen::Index>(channels));
     for (Eigen::Index f = 0; f < n; ++f)
-      for (int c = 0; c < channels; ++c) clip.motion(f, c) = number(next());
+      for (Eigen::Index c = 0; c < clip.motion.cols(); ++c) clip.motion(f, c) = number(next());
     // Exporters miscount now and then (Boxing_Toes.bvh holds one frame more than it declares):
     // whole extra frames are ignored with a warning, anything else is an error.
     const std::size_t extra = tokens_.size() - pos_;
@@ -131,7 +132,7 @@ class Parser {
     j.end_site = end_site;
     if (end_site) {
       expect("Site");
-      j.name = clip.joints[parent].name + "_End";
+      j.name = clip.joints[to_size(parent)].name + "_End";
     } else {
       j.name = next().text;
     }
@@ -145,8 +146,8 @@ class Parser {
       const double count = number(count_tok);
       if (count < 0 || count > 6 || count != std::floor(count))
         fail(count_tok, "a joint has 0 to 6 channels");
-      int first = 0;
-      for (const BvhJoint& o : clip.joints) first += static_cast<int>(o.channels.size());
+      std::size_t first = 0;
+      for (const BvhJoint& o : clip.joints) first += o.channels.size();
       j.first_channel = first;
       for (int k = 0; k < static_cast<int>(count); ++k) j.channels.push_back(channel(next()));
     }
@@ -155,7 +156,8 @@ class Parser {
       const Token& t = next();
       const std::string w = lower(t.text);
       if (w == "}") return;
-      if (end_site) fail(t, "expected '}' closing End Site of '" + clip.joints[parent].name + "'");
+      if (end_site)
+        fail(t, "expected '}' closing End Site of '" + clip.joints[to_size(parent)].name + "'");
       if (w == "joint")
         parse_joint(clip, index, false);
       else if (w == "end")
@@ -224,7 +226,7 @@ JointFrames compose(const BvhClip& clip, const std::vector<LocalPose>& local) {
     l.linear() = local[k].rotation.toRotationMatrix();
     l.translation() = local[k].translation;
     const int p = clip.joints[k].parent;
-    g[k] = p < 0 ? l : g[p] * l;
+    g[k] = p < 0 ? l : g[to_size(p)] * l;
   }
   return g;
 }
@@ -254,8 +256,7 @@ JointFrames bvh_pose(const BvhClip& clip, double seconds) {
   const int i1 = std::min(i0 + 1, clip.frame_count() - 1);
   const double a = f - i0;
   const Eigen::MatrixXd& m = clip.motion;
-  std::vector<double> r0(m.cols()), r1(m.cols());
-  for (Eigen::Index c = 0; c < m.cols(); ++c) r0[c] = m(i0, c), r1[c] = m(i1, c);
+  const Eigen::RowVectorXd r0 = m.row(i0), r1 = m.row(i1);  // contiguous, as local_pose reads
   std::vector<LocalPose> local;
   for (const BvhJoint& j : clip.joints) {
     const LocalPose p0 = local_pose(j, r0.data()), p1 = local_pose(j, r1.data());

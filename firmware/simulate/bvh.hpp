@@ -7,6 +7,7 @@
 //               a joint's local rotation is the product of its rotation channels in that order
 //   motion      #frames by #channels (all joints' channels in hierarchy order)
 // End sites are joints without channels, named "<parent>_End".
+#include <cstddef>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -23,7 +24,7 @@ struct BvhJoint {
   int parent = -1;
   Eigen::Vector3d offset = Eigen::Vector3d::Zero();
   std::vector<BvhChannel> channels;
-  int first_channel = 0;  // column of its first channel in `motion`
+  std::size_t first_channel = 0;  // column of its first channel in `motion`
   bool end_site = false;
 };
 

@@ -31,9 +31,9 @@ void draw_triangles(const capture::Intrinsics& K,
                     const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>& P,
                     const geometry::Faces& F, DepthImage& image, bool with_cosine) {
   constexpr float kNear = 100.0f;  // mm: nothing closer is drawn (no clipping needed for a sensor)
-  const auto n = static_cast<std::size_t>(P.rows());
-  std::vector<float> su(n), sv(n), iz(n);
-  for (std::size_t i = 0; i < n; ++i) {
+  // Per vertex: its pixel position (su, sv) and inverse depth iz (0: too near to draw), #P each.
+  Eigen::VectorXf su(P.rows()), sv(P.rows()), iz(P.rows());
+  for (Eigen::Index i = 0; i < P.rows(); ++i) {
     const float z = P(i, 2);
     iz[i] = z > kNear ? 1.0f / z : 0.0f;
     su[i] = static_cast<float>(K.cx - K.fx * P(i, 0) * iz[i]);
@@ -81,6 +81,8 @@ void draw_triangles(const capture::Intrinsics& K,
 
 void draw_plane(const capture::Intrinsics& K, const Eigen::Vector3d& n, double d, DepthImage& image,
                 bool with_cosine) {
+  float* zb = image.z.data();
+  float* cb = image.cosine.data();
   for (int v = 0; v < kDepthHeight; ++v) {
     for (int u = 0; u < kDepthWidth; ++u) {
       // The ray through (u, v) is t * ((cx - u)/fx, (cy - v)/fy, 1); its depth is t.
@@ -91,9 +93,9 @@ void draw_plane(const capture::Intrinsics& K, const Eigen::Vector3d& n, double d
       if (t <= 100.0) continue;
       const int i = v * kDepthWidth + u;
       const auto z = static_cast<float>(t);
-      if (image.z[i] == 0 || z < image.z[i]) {
-        image.z[i] = z;
-        if (with_cosine) image.cosine[i] = static_cast<float>(std::abs(nd) / ray.norm());
+      if (zb[i] == 0 || z < zb[i]) {
+        zb[i] = z;
+        if (with_cosine) cb[i] = static_cast<float>(std::abs(nd) / ray.norm());
       }
     }
   }

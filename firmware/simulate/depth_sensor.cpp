@@ -69,12 +69,13 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
                  const DepthImage& projector, bool noise, std::uint64_t seed,
                  SensorScratch& scratch, std::vector<std::uint16_t>& raw) {
   raw.assign(kDepthPixels, capture::kNoReading);
+  std::uint16_t* out = raw.data();
   const float* z = camera.z.data();
   const float* c = camera.cosine.data();
   if (!noise) {
     for (int i = 0; i < kDepthPixels; ++i)
       if (z[i] >= capture::kMinRangeMm && z[i] <= capture::kMaxRangeMm)
-        raw[i] = capture::mm_to_disparity(z[i]);
+        out[i] = capture::mm_to_disparity(z[i]);
     return;
   }
   Random rng(seed);
@@ -84,6 +85,8 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
   scratch.white.resize(kDepthPixels);
   for (float& w : scratch.white) w = rng.normal();
   box_filter_3x3(scratch.white, scratch.smooth, scratch.blur);
+  const float* smooth = scratch.smooth.data();
+  const float* shadow = projector.z.data();  // what the projector sees first, per pixel
   const float a = std::sqrt(kCorrelatedShare) * 3.0f, b = std::sqrt(1.0f - kCorrelatedShare);
   const float fx_offset = static_cast<float>(K.fx * kProjectorOffsetMm);
   for (int v = 0; v < kDepthHeight; ++v) {
@@ -98,9 +101,9 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
         continue;
       // The projector's ray to this point (same row, column u + fx b / z): a nearer surface there
       // means the point lies in its shadow.
-      const int pu = static_cast<int>(std::lround(u + fx_offset / depth));
+      const int pu = static_cast<int>(std::lround(static_cast<float>(u) + fx_offset / depth));
       if (pu >= 0 && pu < kDepthWidth) {
-        const float pz = projector.z[v * kDepthWidth + pu];
+        const float pz = shadow[v * kDepthWidth + pu];
         if (pz > 0 && pz < depth - std::max(15.0f, 0.01f * depth)) continue;
       }
       // Eroded edges: a pixel on the boundary of a near surface drops out now and then, the next
@@ -115,11 +118,11 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
       if (boundary && rng.uniform() < kErodeProbability) continue;
       if (second && rng.uniform() < kErodeSecondProbability) continue;
       const float grazing = 1.0f + 2.0f * (1.0f - cosine) * (1.0f - cosine);
-      const float n = a * scratch.smooth[i] + b * rng.normal();
+      const float n = a * smooth[i] + b * rng.normal();
       const float noisy = depth + kNoiseScale * depth * depth * grazing * n;
       // capture::mm_to_disparity, in float (the noise dwarfs the rounding differences).
       const float d = (1000.0f / noisy - kDisparityOffset) * kInverseDisparityScale + 0.5f;
-      if (d >= 0.0f && d < capture::kNoReading) raw[i] = static_cast<std::uint16_t>(d);
+      if (d >= 0.0f && d < capture::kNoReading) out[i] = static_cast<std::uint16_t>(d);
     }
   }
 }

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 
 namespace mimic::simulate {
 namespace {
@@ -78,6 +79,9 @@ struct Tree {
   explicit Tree(const BvhClip& c) : clip(c) {
     for (const auto& j : c.joints) names.push_back(parse_name(j.name));
   }
+  // Joint ids are ints (-1: none) as BvhJoint::parent holds them.
+  const BvhJoint& joint(int j) const { return clip.joints[to_size(j)]; }
+  const Name& name(int j) const { return names[to_size(j)]; }
   std::vector<int> children(int j) const {
     std::vector<int> out;
     for (std::size_t k = 0; k < clip.joints.size(); ++k)
@@ -85,17 +89,17 @@ struct Tree {
     return out;
   }
   int parent_skipping_helpers(int j) const {
-    int p = clip.joints[j].parent;
-    while (p >= 0 && helper(names[p].stem)) p = clip.joints[p].parent;
+    int p = joint(j).parent;
+    while (p >= 0 && helper(name(p).stem)) p = joint(p).parent;
     return p;
   }
   // The first child (skipping helpers), preferring one whose stem has a key.
   int child(int j, std::initializer_list<const char*> prefer) const {
     std::vector<int> kids = children(j);
     for (int k : kids)
-      if (helper(names[k].stem) && !clip.joints[k].end_site) return child(k, prefer);
+      if (helper(name(k).stem) && !joint(k).end_site) return child(k, prefer);
     for (int k : kids)
-      if (contains_any(names[k].stem, prefer)) return k;
+      if (contains_any(name(k).stem, prefer)) return k;
     return kids.empty() ? -1 : kids.front();
   }
   int find(Side side, std::initializer_list<const char*> keys,
@@ -113,7 +117,7 @@ struct Tree {
   }
   std::vector<int> path_to_root(int j) const {
     std::vector<int> p;
-    for (; j >= 0; j = clip.joints[j].parent) p.push_back(j);
+    for (; j >= 0; j = joint(j).parent) p.push_back(j);
     return p;
   }
   int common_ancestor(int a, int b) const {
@@ -130,18 +134,25 @@ std::string describe(const BvhClip& clip, const Sources& s) {
   std::string out;
   for (const auto& [j, w] : s) {
     if (!out.empty()) out += " + ";
-    out += w == 1.0 ? clip.joints[j].name : fmt::format("{:.2f} {}", w, clip.joints[j].name);
+    const std::string& name = clip.joints[to_size(j)].name;
+    out += w == 1.0 ? name : fmt::format("{:.2f} {}", w, name);
   }
   return out;
+}
+
+// P[j]: the rest position of BVH joint j (an int id, as the tree and the sources hold them).
+const Eigen::Vector3d& position(const std::vector<Eigen::Vector3d>& P, int j) {
+  return P[to_size(j)];
 }
 
 // The point at arc-length fraction `s` of the polyline through `chain` (rest positions).
 Sources along(const std::vector<int>& chain, const std::vector<Eigen::Vector3d>& P, double s) {
   double total = 0;
-  for (std::size_t k = 1; k < chain.size(); ++k) total += (P[chain[k]] - P[chain[k - 1]]).norm();
+  for (std::size_t k = 1; k < chain.size(); ++k)
+    total += (position(P, chain[k]) - position(P, chain[k - 1])).norm();
   double want = s * total;
   for (std::size_t k = 1; k < chain.size(); ++k) {
-    const double len = (P[chain[k]] - P[chain[k - 1]]).norm();
+    const double len = (position(P, chain[k]) - position(P, chain[k - 1])).norm();
     if (want <= len && len > 0) {
       const double t = want / len;
       if (t < 0.005) return {{chain[k - 1], 1.0}};
@@ -160,8 +171,8 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
   std::vector<std::string> missing;
   KinectMapping m;
   auto set = [&](Joint j, const Sources& s) {
-    m.sources[index(j)] = s;
-    m.description[index(j)] = describe(clip, s);
+    m.sources[to_size(index(j))] = s;
+    m.description[to_size(index(j))] = describe(clip, s);
   };
   int elbow[2], wrist[2], shoulder[2], knee[2], hip[2], ankle[2];
   const Side sides[2] = {Side::left, Side::right};
@@ -224,7 +235,7 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
       set(J_ha[s], {{wrist[s], 1.0}});
     } else {
       Sources hand = {{wrist[s], 0.5}};
-      for (int f : fingers) hand.push_back({f, 0.5 / fingers.size()});
+      for (int f : fingers) hand.push_back({f, 0.5 / static_cast<double>(fingers.size())});
       set(J_ha[s], hand);
     }
     set(J_hi[s], {{hip[s], 1.0}});
@@ -247,11 +258,12 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
                 "hips to the head");
   chain.erase(it + 1, chain.end());
   std::reverse(chain.begin(), chain.end());
-  const Eigen::Vector3d mid = 0.5 * (P[shoulder[0]] + P[shoulder[1]]);
+  const Eigen::Vector3d mid = 0.5 * (position(P, shoulder[0]) + position(P, shoulder[1]));
   double best = 1e300, best_s = 1.0, total = 0, run = 0;
-  for (std::size_t k = 1; k < chain.size(); ++k) total += (P[chain[k]] - P[chain[k - 1]]).norm();
+  for (std::size_t k = 1; k < chain.size(); ++k)
+    total += (position(P, chain[k]) - position(P, chain[k - 1])).norm();
   for (std::size_t k = 1; k < chain.size() && total > 0; ++k) {
-    const Eigen::Vector3d a = P[chain[k - 1]], b = P[chain[k]];
+    const Eigen::Vector3d a = position(P, chain[k - 1]), b = position(P, chain[k]);
     const double len = (b - a).norm();
     const double t = len > 0 ? std::clamp((mid - a).dot(b - a) / (len * len), 0.0, 1.0) : 0.0;
     const double d = (a + t * (b - a) - mid).norm();
@@ -266,8 +278,8 @@ KinectMapping map_to_kinect(const BvhClip& clip) {
 KinectJoints kinect_joints(const KinectMapping& mapping, const JointFrames& frames) {
   KinectJoints J = KinectJoints::Zero();
   for (int j = 0; j < kJointCount; ++j)
-    for (const auto& [b, w] : mapping.sources[j])
-      J.row(j) += w * frames[b].translation().transpose();
+    for (const auto& [b, w] : mapping.sources[to_size(j)])
+      J.row(j) += w * frames[to_size(b)].translation().transpose();
   return J;
 }
 

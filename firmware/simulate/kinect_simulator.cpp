@@ -10,6 +10,7 @@
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 
 namespace mimic::simulate {
@@ -131,28 +132,30 @@ KinectSimulator::KinectSimulator(const BvhClip& clip, const geometry::TriMesh& b
   std::vector<Eigen::Vector3i> cf;
   for (const Box& b : boxes_) add_box(b.lo, b.hi, cv, cf);
   clutter_V_.resize(static_cast<Eigen::Index>(cv.size()), 3);
-  for (std::size_t k = 0; k < cv.size(); ++k)
-    clutter_V_.row(k) = to_camera(cv[k]).cast<float>().transpose();
+  for (Eigen::Index k = 0; k < clutter_V_.rows(); ++k)
+    clutter_V_.row(k) = to_camera(cv[to_size(k)]).cast<float>().transpose();
   clutter_F_.resize(static_cast<Eigen::Index>(cf.size()), 3);
-  for (std::size_t k = 0; k < cf.size(); ++k) clutter_F_.row(k) = cf[k].transpose();
+  for (Eigen::Index k = 0; k < clutter_F_.rows(); ++k)
+    clutter_F_.row(k) = cf[to_size(k)].transpose();
 
   // A visitor stays in front of the kiosk: the clip's travel over the floor (CMU's subjects jump
   // and walk metres across the room) is taken out, keeping the sway and steps of the last second
   // either side. drift_[k] is the moving average (2 s window) of the hips' floor position at frame
   // k less its value at frame 0.
-  std::vector<Vec3> travel(frames_);
+  std::vector<Vec3> travel(to_size(frames_));
   for (int k = 0; k < frames_; ++k) {
-    travel[k] = row(placed(k / kSimulatedFps), Joint::HipCenter);
-    travel[k].y() = 0;
+    Vec3& on_floor = travel[to_size(k)];
+    on_floor = row(placed(k / kSimulatedFps), Joint::HipCenter);
+    on_floor.y() = 0;
   }
   const int half = static_cast<int>(kSimulatedFps);
-  drift_.assign(frames_, Vec3::Zero());
+  drift_.assign(to_size(frames_), Vec3::Zero());
   for (int k = 0; k < frames_; ++k) {
     Vec3 sum = Vec3::Zero();
     int n = 0;
     for (int j = std::max(0, k - half); j <= std::min(frames_ - 1, k + half); ++j)
-      sum += travel[j], ++n;
-    drift_[k] = sum / n;
+      sum += travel[to_size(j)], ++n;
+    drift_[to_size(k)] = sum / n;
   }
   const Vec3 start = drift_[0];
   for (Vec3& d : drift_) d -= start;
@@ -176,7 +179,7 @@ KinectJoints KinectSimulator::placed(double seconds) const {
 
 KinectJoints KinectSimulator::targets_at(int k) const {
   KinectJoints W = placed(k / kSimulatedFps);
-  W.rowwise() -= drift_[std::clamp(k, 0, frames_ - 1)].transpose();
+  W.rowwise() -= drift_[to_size(std::clamp(k, 0, frames_ - 1))].transpose();
   return W;
 }
 
@@ -226,7 +229,8 @@ void KinectSimulator::render(int k, SimulatedFrame& out) {
   render_body(body, 0.0, static_camera_, camera_, true);
   if (options_.noise) render_body(body, kProjectorOffsetMm, static_projector_, projector_, false);
   sense_depth(K_, camera_, projector_, options_.noise,
-              options_.seed * 1000003ULL + static_cast<std::uint64_t>(k), sensor_, out.raw);
+              options_.seed * std::uint64_t{1000003} + static_cast<std::uint64_t>(k), sensor_,
+              out.raw);
 }
 
 int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int frames,

@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/simulate/kinect_mapping.hpp"
 #include "tests/simulate/simulate_fixtures.hpp"
 
@@ -18,7 +19,7 @@ namespace {
 using ::testing::HasSubstr;
 
 std::string describe(const KinectMapping& m, Joint j) {
-  return m.description[index(j)];
+  return m.description[to_size(index(j))];
 }
 
 // One joint block: name, offset, rotation channels, children.

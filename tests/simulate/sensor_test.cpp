@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/capture/sensor_model.hpp"
+#include "firmware/core/index.hpp"
 
 namespace mimic::simulate {
 namespace {
@@ -33,7 +34,7 @@ struct Scene {
     draw_plane(K, n, d - n.x() * kProjectorOffsetMm, projector, false);
   }
   // An axis-aligned rectangle facing the camera at depth z.
-  void card(double x0, double x1, double y0, double y1, double z) {
+  void card(float x0, float x1, float y0, float y1, float z) {
     FloatVertices V(4, 3);
     V << x0, y0, z, x1, y0, z, x1, y1, z, x0, y1, z;
     geometry::Faces F(2, 3);
@@ -61,15 +62,15 @@ TEST(DepthSensor, QuantizationStepFollowsTheDisparityFormula) {
     std::set<std::uint16_t> values;
     const int v = kDepthHeight / 2;
     for (int u = 0; u < kDepthWidth; ++u) {
-      const double mm = capture::disparity_to_mm(raw[v * kDepthWidth + u]);
-      if (std::abs(mm - z) < 0.05 * z) values.insert(raw[v * kDepthWidth + u]);
+      const std::uint16_t r = raw[to_size(v * kDepthWidth + u)];
+      if (std::abs(capture::disparity_to_mm(r) - z) < 0.05 * z) values.insert(r);
     }
     ASSERT_GT(values.size(), 5u) << z;
     // Every raw value in the band appears (one step at a time), and a step is 0.00307 z^2 m.
     EXPECT_EQ(*values.rbegin() - *values.begin() + 1, static_cast<int>(values.size())) << z;
     const double step =
         (capture::disparity_to_mm(*values.begin()) - capture::disparity_to_mm(*values.rbegin())) /
-        (values.size() - 1);
+        static_cast<double>(values.size() - 1);
     const double formula = -capture::kDisparityScale * (z / 1000) * (z / 1000) * 1000;
     EXPECT_NEAR(std::abs(step), formula, 0.06 * formula) << z;
   }
@@ -114,9 +115,9 @@ TEST(DepthSensor, NoiseSigmaAtOneTwoAndThreeMetresIsTheModels) {
     // Per-pixel standard deviation over frames (the quantized depth), in a central patch.
     constexpr int kFrames = 24;
     std::vector<double> sum(kDepthPixels, 0), sum2(kDepthPixels, 0);
-    for (int f = 0; f < kFrames; ++f) {
+    for (std::uint64_t f = 0; f < kFrames; ++f) {
       const auto raw = s.sense(true, 100 + f);
-      for (int i = 0; i < kDepthPixels; ++i) {
+      for (std::size_t i = 0; i < kDepthPixels; ++i) {
         const double mm = capture::disparity_to_mm(raw[i]);
         sum[i] += mm;
         sum2[i] += mm * mm;
@@ -126,7 +127,7 @@ TEST(DepthSensor, NoiseSigmaAtOneTwoAndThreeMetresIsTheModels) {
     int n = 0;
     for (int v = 190; v < 290; ++v)
       for (int u = 270; u < 370; ++u) {
-        const int i = v * kDepthWidth + u;
+        const std::size_t i = to_size(v * kDepthWidth + u);
         const double mean = sum[i] / kFrames;
         var += (sum2[i] / kFrames - mean * mean) * kFrames / (kFrames - 1);
         ++n;
@@ -161,7 +162,7 @@ TEST(DepthSensor, GrazingAndOutOfRangeSurfacesGiveNoReading) {
     s.plane(n, n.z() * 2000);
     const auto raw = s.sense(true, 1);
     int centre = 0;
-    for (int v = 200; v < 280; ++v) centre += raw[v * kDepthWidth + 340] != kNoReading;
+    for (int v = 200; v < 280; ++v) centre += raw[to_size(v * kDepthWidth + 340)] != kNoReading;
     EXPECT_EQ(centre, 0);
     // The same plane at 40 degrees: read everywhere in that column's centre.
     Scene t;
@@ -170,7 +171,7 @@ TEST(DepthSensor, GrazingAndOutOfRangeSurfacesGiveNoReading) {
     t.plane(m, m.z() * 2000);
     const auto raw2 = t.sense(true, 1);
     int read = 0;
-    for (int v = 200; v < 280; ++v) read += raw2[v * kDepthWidth + 340] != kNoReading;
+    for (int v = 200; v < 280; ++v) read += raw2[to_size(v * kDepthWidth + 340)] != kNoReading;
     EXPECT_EQ(read, 80);
   }
 }

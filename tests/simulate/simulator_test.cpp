@@ -16,6 +16,7 @@
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "tests/simulate/simulate_fixtures.hpp"
 
 namespace mimic::simulate {
@@ -54,7 +55,7 @@ TEST(BodyRig, JointsSitInsideTheBodyAtHumanProportions) {
   // first.
   for (std::size_t i = 0; i < rig.weight.size(); ++i) {
     float sum = 0;
-    for (int k = 0; k < kInfluences; ++k) sum += rig.weight[i][k];
+    for (std::size_t k = 0; k < kInfluences; ++k) sum += rig.weight[i][k];
     ASSERT_NEAR(sum, 1.0f, 1e-5f) << "vertex " << i;
     ASSERT_GE(rig.weight[i][0], rig.weight[i][1]);
     ASSERT_GE(rig.bone[i][0], 1);
@@ -127,12 +128,13 @@ TEST_P(TruthTest, JointsArePlausible) {
       lowest = std::min(lowest, at(f.truth, j).y());
     floor_gap.push_back(lowest - floor_y);
     for (int j = 0; j < kJointCount; ++j) {
+      const std::string_view name = kJointNames[to_size(j)];
       const Eigen::Vector3d p = f.truth.row(j).transpose();
       const Eigen::Vector2d uv = capture::project(sim.intrinsics(), p);
       EXPECT_TRUE(uv.x() >= 0 && uv.x() < 640 && uv.y() >= 0 && uv.y() < 480)
-          << kJointNames[j] << " out of the image at frame " << k << ": " << uv.transpose();
-      EXPECT_GT(p.z(), 1500) << kJointNames[j] << " frame " << k;
-      EXPECT_LT(p.z(), 4000) << kJointNames[j] << " frame " << k;
+          << name << " out of the image at frame " << k << ": " << uv.transpose();
+      EXPECT_GT(p.z(), 1500) << name << " frame " << k;
+      EXPECT_LT(p.z(), 4000) << name << " frame " << k;
     }
     // The head above the shoulders above the hips above the knees (these clips stand upright).
     EXPECT_GT(at(f.truth, Joint::Head).y(), at(f.truth, Joint::ShoulderCenter).y());
@@ -141,7 +143,7 @@ TEST_P(TruthTest, JointsArePlausible) {
     // The depth image sees the body's surface just in front of its spine.
     const Eigen::Vector2d s = capture::project(sim.intrinsics(), at(f.truth, Joint::Spine));
     const double depth =
-        capture::disparity_to_mm(f.raw[std::lround(s.y()) * 640 + std::lround(s.x())]);
+        capture::disparity_to_mm(f.raw[to_size(std::lround(s.y()) * 640 + std::lround(s.x()))]);
     EXPECT_LT(depth, at(f.truth, Joint::Spine).z()) << "frame " << k;
     EXPECT_GT(depth, at(f.truth, Joint::Spine).z() - 250) << "frame " << k;
   }
@@ -246,7 +248,8 @@ TEST_F(DumpTest, WritesAFakenectDumpPacedAt30HzWithTiltAndTruth) {
   int rows = 0;
   while (std::getline(csv, line)) {
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), 61) << line;
-    EXPECT_THAT(line, ::testing::StartsWith(fmt::format("{},{},", rows, depth[rows]->timestamp)));
+    EXPECT_THAT(
+        line, ::testing::StartsWith(fmt::format("{},{},", rows, depth[to_size(rows)]->timestamp)));
     ++rows;
   }
   EXPECT_EQ(rows, 12);
@@ -258,7 +261,7 @@ TEST_F(DumpTest, WritesAFakenectDumpPacedAt30HzWithTiltAndTruth) {
   int on_floor = 0, seen = 0;
   for (int u = 20; u < 620; u += 40) {
     const int v = 470;
-    const double mm = capture::disparity_to_mm(raw[v * 640 + u]);
+    const double mm = capture::disparity_to_mm(raw[to_size(v * 640 + u)]);
     if (mm == 0) continue;
     ++seen;
     on_floor += std::abs(capture::back_project(sim.intrinsics(), u, v, mm).dot(down) - 1300) < 60;
