@@ -14,14 +14,17 @@ SourceEvent DumpSource::next(std::chrono::milliseconds timeout) {
   while (cursor_ < index_.entries.size()) {
     const DumpEntry& e = index_.entries[cursor_];
     const std::filesystem::path path = index_.dir / e.file;
+    // The cursor moves past each file before it is read: a damaged file throws once, and the
+    // next call goes on with the files after it (a damaged depth file still uses its sequence
+    // number, so later frames keep their place in the recording).
     if (e.type == 'a') {
-      accel_ = read_accel_file(path);
       ++cursor_;
+      accel_ = read_accel_file(path);
       continue;
     }
     if (e.type == 'r') {
-      if (options_.with_rgb) rgb_ = read_rgb_file(path);
       ++cursor_;
+      if (options_.with_rgb) rgb_ = read_rgb_file(path);
       continue;
     }
     if (options_.paced) {
@@ -38,19 +41,20 @@ SourceEvent DumpSource::next(std::chrono::milliseconds timeout) {
       }
       std::this_thread::sleep_until(due);
     }
+    ++cursor_;
     ev.kind = SourceEvent::Kind::frame;
     DepthFrame& f = ev.frame;
+    const std::uint64_t sequence = sequence_++;
     f.raw = read_depth_file(path);
     f.mm.resize(f.raw.size());
     disparity_to_mm(f.raw, f.mm);
     f.device_timestamp = e.timestamp;
     f.timestamp_us = clock_.unwrap_us(e.timestamp);
-    f.sequence = sequence_++;
+    f.sequence = sequence;
     f.accel = accel_;
     f.gravity = gravity_from_accel(accel_);
     f.tilt_degrees = accel_.tilt_half_degrees / 2.0;
     if (options_.with_rgb) f.rgb = rgb_;
-    ++cursor_;
     return ev;
   }
   ev.kind = SourceEvent::Kind::finished;

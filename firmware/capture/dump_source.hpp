@@ -1,7 +1,8 @@
 #pragma once
 // A DepthSource over a fakenect dump read by our own validating reader (fakenect_dump.hpp), for
 // offline tools (track, bench, tests): no libfreenect, no pacing by default, a bad file is an Error
-// naming it, the end of the dump is a `finished` event.
+// naming it (thrown once: the next call goes on after it, and a damaged depth file keeps its
+// sequence number, so the frames after it keep theirs), the end of the dump is a `finished` event.
 #include <filesystem>
 
 #include "firmware/capture/depth_source.hpp"

@@ -87,6 +87,29 @@ TEST_F(DumpTest, WritesWhatFakenectRecordWritesAndReadsItBack) {
   EXPECT_EQ(source.next(std::chrono::milliseconds(10)).kind, SourceEvent::Kind::finished);
 }
 
+// A reader of a long recording reports a damaged file and goes on: the file throws once, the
+// frames after it come with their own sequence numbers (the damaged one keeps its place).
+TEST_F(DumpTest, DumpSourceGoesOnAfterADamagedFile) {
+  const auto frames = write_dump();
+  const DumpIndex index = read_dump_index(dir_);
+  fs::resize_file(dir_ / index.entries[3].file, 1000);  // the second depth frame
+  fs::resize_file(dir_ / index.entries[4].file, 3);     // the third accelerometer file
+  DumpSource source(dir_);
+  SourceEvent ev = source.next(std::chrono::milliseconds(10));
+  ASSERT_EQ(ev.kind, SourceEvent::Kind::frame);
+  EXPECT_EQ(ev.frame.sequence, 0u);
+  EXPECT_THAT(error_of([&] { source.next(std::chrono::milliseconds(10)); }),
+              HasSubstr(index.entries[3].file));
+  EXPECT_THAT(error_of([&] { source.next(std::chrono::milliseconds(10)); }),
+              HasSubstr(index.entries[4].file));
+  ev = source.next(std::chrono::milliseconds(10));
+  ASSERT_EQ(ev.kind, SourceEvent::Kind::frame);
+  EXPECT_EQ(ev.frame.sequence, 2u);
+  EXPECT_EQ(ev.frame.raw, frames[2]);
+  EXPECT_EQ(ev.frame.accel.tilt_half_degrees, 20);  // the last good reading holds
+  EXPECT_EQ(source.next(std::chrono::milliseconds(10)).kind, SourceEvent::Kind::finished);
+}
+
 TEST_F(DumpTest, RefusesATruncatedDepthFile) {
   write_dump();
   const fs::path d = first('d');
