@@ -1,0 +1,214 @@
+#pragma once
+// Exact depth images of simple rooms for the scene tests (floor, background, segmentation): a
+// camera at a height, tilted and rolled, looking into a room of planes, boxes and people made of
+// capsules, ray-cast at every pixel (no sensor noise: the simulator's tests cover that; these
+// isolate one step of the tracker each).
+//
+// World: millimetres, y up, the floor y = 0, the camera at (0, height, 0) looking along +z when
+// level, x to its left (core/skeleton.hpp's camera axes at zero tilt and roll).
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "firmware/capture/depth_frame.hpp"
+#include "firmware/capture/sensor_model.hpp"
+#include "firmware/core/skeleton.hpp"
+
+namespace mimic::tracking::test {
+
+struct Camera {
+  double height_mm = 1000;
+  double tilt_deg = 0;  // up positive
+  double roll_deg = 0;
+  capture::Intrinsics K;
+  // Rows: the camera's x, y, z axes in world coordinates.
+  Eigen::Matrix3d world_to_camera() const {
+    const double t = tilt_deg * M_PI / 180, r = roll_deg * M_PI / 180;
+    Eigen::Matrix3d tilt;
+    tilt << 1, 0, 0, 0, std::cos(t), -std::sin(t), 0, std::sin(t), std::cos(t);
+    const Eigen::Matrix3d roll = Eigen::AngleAxisd(r, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    return roll.transpose() * tilt;
+  }
+  Eigen::Vector3d position() const { return {0, height_mm, 0}; }
+  Eigen::Vector3d to_camera(const Eigen::Vector3d& w) const {
+    return world_to_camera() * (w - position());
+  }
+  // What the accelerometer's gravity reads (m/s^2, camera axes).
+  Eigen::Vector3d gravity() const {
+    return world_to_camera() * Eigen::Vector3d(0, -capture::kStandardGravity, 0);
+  }
+};
+
+struct Plane {
+  Eigen::Vector3d n;  // unit
+  double d;           // n . p = d
+};
+struct Box {
+  Eigen::Vector3d lo, hi;
+};
+struct Capsule {
+  Eigen::Vector3d a, b;
+  double radius;
+};
+
+struct Room {
+  std::vector<Plane> planes;
+  std::vector<Box> boxes;
+  std::vector<Capsule> capsules;
+  void add_floor() { planes.push_back({Eigen::Vector3d::UnitY(), 0}); }
+  void add_wall(double z_mm) { planes.push_back({Eigen::Vector3d::UnitZ(), z_mm}); }
+};
+
+// Ray-primitive intersections: the nearest t > 0 along origin + t dir, or infinity.
+inline double hit_plane(const Plane& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  const double den = p.n.dot(d);
+  if (std::abs(den) < 1e-12) return std::numeric_limits<double>::infinity();
+  const double t = (p.d - p.n.dot(o)) / den;
+  return t > 0 ? t : std::numeric_limits<double>::infinity();
+}
+
+inline double hit_box(const Box& b, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(d[k]) < 1e-12) {
+      if (o[k] < b.lo[k] || o[k] > b.hi[k]) return std::numeric_limits<double>::infinity();
+      continue;
+    }
+    double a = (b.lo[k] - o[k]) / d[k], c = (b.hi[k] - o[k]) / d[k];
+    if (a > c) std::swap(a, c);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, c);
+    if (t0 > t1) return std::numeric_limits<double>::infinity();
+  }
+  return t0 > 0 ? t0 : std::numeric_limits<double>::infinity();
+}
+
+inline double hit_sphere(const Eigen::Vector3d& c, double r, const Eigen::Vector3d& o,
+                         const Eigen::Vector3d& d) {
+  const Eigen::Vector3d oc = o - c;
+  const double b = oc.dot(d), q = oc.squaredNorm() - r * r, disc = b * b - q;
+  if (disc < 0) return std::numeric_limits<double>::infinity();
+  const double t = -b - std::sqrt(disc);
+  return t > 0 ? t : std::numeric_limits<double>::infinity();
+}
+
+inline double hit_capsule(const Capsule& s, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
+  double best = std::min(hit_sphere(s.a, s.radius, o, d), hit_sphere(s.b, s.radius, o, d));
+  // The cylinder between the caps (d is unit).
+  const Eigen::Vector3d axis = s.b - s.a;
+  const double len = axis.norm();
+  if (len < 1e-9) return best;
+  const Eigen::Vector3d w = axis / len;
+  const Eigen::Vector3d oc = o - s.a;
+  const Eigen::Vector3d dp = d - d.dot(w) * w, op = oc - oc.dot(w) * w;
+  const double A = dp.squaredNorm(), B = 2 * dp.dot(op), C = op.squaredNorm() - s.radius * s.radius;
+  const double disc = B * B - 4 * A * C;
+  if (A > 1e-12 && disc >= 0) {
+    const double t = (-B - std::sqrt(disc)) / (2 * A);
+    const double along = (oc + t * d).dot(w);
+    if (t > 0 && along >= 0 && along <= len) best = std::min(best, t);
+  }
+  return best;
+}
+
+// Depth in mm along the optical axis (0 beyond 8 m or where nothing is hit), kDepthPixels.
+inline void render_room(const Camera& cam, const Room& room, std::vector<std::uint16_t>& mm) {
+  mm.assign(capture::kDepthPixels, 0);
+  const Eigen::Matrix3d c2w = cam.world_to_camera().transpose();
+  const Eigen::Vector3d o = cam.position();
+  for (int v = 0; v < capture::kDepthHeight; ++v)
+    for (int u = 0; u < capture::kDepthWidth; ++u) {
+      const Eigen::Vector3d ray_cam = capture::back_project(cam.K, u, v, 1.0);  // z = 1
+      const Eigen::Vector3d d = (c2w * ray_cam).normalized();
+      double t = std::numeric_limits<double>::infinity();
+      for (const Plane& p : room.planes) t = std::min(t, hit_plane(p, o, d));
+      for (const Box& b : room.boxes) t = std::min(t, hit_box(b, o, d));
+      for (const Capsule& c : room.capsules) t = std::min(t, hit_capsule(c, o, d));
+      if (!std::isfinite(t)) continue;
+      const double z = t * d.dot(c2w.col(2));  // along the optical axis
+      if (z > capture::kMinRangeMm && z < 8000)
+        mm[static_cast<std::size_t>(v * capture::kDepthWidth + u)] =
+            static_cast<std::uint16_t>(std::lround(z));
+    }
+}
+
+// A standing person of `stature` (mm) with the hip centre above (x, z) on the floor, facing the
+// camera (their left towards -x), arms hanging (or raised sideways by arm_deg): the 20 joints in
+// world coordinates.
+using WorldJoints = Eigen::Matrix<double, kJointCount, 3, Eigen::RowMajor>;
+inline WorldJoints standing_joints(double x, double z, double stature, double arm_deg = 20) {
+  WorldJoints J;
+  const double H = stature;
+  const auto put = [&](Joint j, double px, double py, double pz) {
+    J.row(index(j)) << x + px * H, py * H, z + pz * H;
+  };
+  const double a = arm_deg * M_PI / 180;
+  put(Joint::HipCenter, 0, 0.53, 0);
+  put(Joint::Spine, 0, 0.588, 0);
+  put(Joint::ShoulderCenter, 0, 0.818, 0);
+  put(Joint::Head, 0, 0.935, 0);
+  for (int side : {-1, 1}) {  // -1 left (towards -x), +1 right
+    const bool left = side < 0;
+    const double sx = side * 0.105;
+    const auto arm = [&](double along) {
+      return Eigen::Vector2d(sx + side * along * std::sin(a), 0.818 - along * std::cos(a));
+    };
+    const Eigen::Vector2d e = arm(0.186), w = arm(0.332), h = arm(0.382);
+    put(left ? Joint::ShoulderLeft : Joint::ShoulderRight, sx, 0.818, 0);
+    put(left ? Joint::ElbowLeft : Joint::ElbowRight, e.x(), e.y(), 0);
+    put(left ? Joint::WristLeft : Joint::WristRight, w.x(), w.y(), 0);
+    put(left ? Joint::HandLeft : Joint::HandRight, h.x(), h.y(), 0);
+    put(left ? Joint::HipLeft : Joint::HipRight, side * 0.06, 0.51, 0);
+    put(left ? Joint::KneeLeft : Joint::KneeRight, side * 0.065, 0.285, 0);
+    put(left ? Joint::AnkleLeft : Joint::AnkleRight, side * 0.065, 0.045, 0);
+    put(left ? Joint::FootLeft : Joint::FootRight, side * 0.065, 0.025, -0.06);
+  }
+  return J;
+}
+
+// Capsules along the bones of a joint set (world), radii scaled with the stature.
+inline void add_person(Room& room, const WorldJoints& J, double stature) {
+  const auto joint = [&](Joint j) { return Eigen::Vector3d(J.row(index(j)).transpose()); };
+  const double s = stature / 1750.0;
+  const auto limb = [&](Joint a, Joint b, double r) {
+    room.capsules.push_back({joint(a), joint(b), r * s});
+  };
+  limb(Joint::HipCenter, Joint::ShoulderCenter, 150);
+  limb(Joint::ShoulderLeft, Joint::ShoulderRight, 70);
+  limb(Joint::HipLeft, Joint::HipRight, 100);
+  room.capsules.push_back({joint(Joint::Head), joint(Joint::Head), 105 * s});
+  for (const auto& [a, b] : {std::pair{Joint::ShoulderLeft, Joint::ElbowLeft},
+                             {Joint::ElbowLeft, Joint::WristLeft},
+                             {Joint::ShoulderRight, Joint::ElbowRight},
+                             {Joint::ElbowRight, Joint::WristRight}})
+    limb(a, b, 45);
+  limb(Joint::WristLeft, Joint::HandLeft, 40);
+  limb(Joint::WristRight, Joint::HandRight, 40);
+  for (const auto& [a, b] : {std::pair{Joint::HipLeft, Joint::KneeLeft},
+                             {Joint::KneeLeft, Joint::AnkleLeft},
+                             {Joint::HipRight, Joint::KneeRight},
+                             {Joint::KneeRight, Joint::AnkleRight}})
+    limb(a, b, 65);
+  limb(Joint::AnkleLeft, Joint::FootLeft, 45);
+  limb(Joint::AnkleRight, Joint::FootRight, 45);
+}
+
+// A depth frame of a room as the tracker receives it (raw disparity filled from mm).
+inline capture::DepthFrame frame_of(const Camera& cam, const Room& room, std::uint64_t sequence,
+                                    bool with_gravity = true) {
+  capture::DepthFrame f;
+  render_room(cam, room, f.mm);
+  f.raw.resize(f.mm.size());
+  for (std::size_t i = 0; i < f.mm.size(); ++i)
+    f.raw[i] = f.mm[i] ? capture::mm_to_disparity(f.mm[i]) : capture::kNoReading;
+  f.sequence = sequence;
+  f.timestamp_us = sequence * 33333;
+  if (with_gravity) f.gravity = cam.gravity();
+  return f;
+}
+
+}  // namespace mimic::tracking::test
