@@ -7,3 +7,12 @@ mimic_add_test(test_tracking
 mimic_add_test(test_tracking_allocation
   SOURCES allocation_test.cpp
   DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
+# `mimic track` run as an installer runs it, on a short recording it simulates first.
+if(TARGET mimic)
+  mimic_add_test(track_tool_test
+    SOURCES track_tool_test.cpp
+    DEPS mimic_capture mimic_core fmt::fmt
+    LABELS host)
+  target_compile_definitions(track_tool_test PRIVATE MIMIC_TOOL="$<TARGET_FILE:mimic>")
+  add_dependencies(track_tool_test mimic samples)
+endif()
