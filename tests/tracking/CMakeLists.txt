@@ -1,0 +1,18 @@
+# The skeleton fit: the scene steps (floor, background, segmentation, whom to follow) on exact
+# depth of simple rooms, the body fit, the overlay and the measures.
+mimic_add_test(test_tracking
+  SOURCES floor_test.cpp scene_test.cpp user_choice_test.cpp tracker_test.cpp measures_test.cpp
+  DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
+# Its own binary: it replaces the global operator new to count allocations.
+mimic_add_test(test_tracking_allocation
+  SOURCES allocation_test.cpp
+  DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
+# `mimic track` run as an installer runs it, on a short recording it simulates first.
+if(TARGET mimic)
+  mimic_add_test(track_tool_test
+    SOURCES track_tool_test.cpp
+    DEPS mimic_capture mimic_core fmt::fmt
+    LABELS host)
+  target_compile_definitions(track_tool_test PRIVATE MIMIC_TOOL="$<TARGET_FILE:mimic>")
+  add_dependencies(track_tool_test mimic samples)
+endif()
