@@ -7,13 +7,16 @@ Used by tests/system/run; by hand:
   board.py boot --kernel K --initrd I --disk D --work W --out O --checks board|appliance [...]
 """
 
+import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+
 import argparse
 import base64
 import json
 import os
 import socket
 import subprocess
-import sys
 import time
 
 import picture

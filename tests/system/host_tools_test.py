@@ -3,8 +3,11 @@
 the picture measures on the renderer's own goldens, PNG and PPM in and out, and the replay pacing.
 Usage: host_tools_test.py SOURCE_DIR"""
 
-import os
 import sys
+
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+
+import os
 import tempfile
 import unittest
 
