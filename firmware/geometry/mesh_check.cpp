@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/adjacency.hpp"
 
 namespace mimic::geometry {
@@ -14,13 +15,13 @@ namespace {
 
 void check_indices(const TriMesh& mesh, const std::string& where) {
   const int n = mesh.vertex_count();
-  std::vector<char> used(n, 0);
+  std::vector<char> used(to_size(n), 0);
   for (int f = 0; f < mesh.face_count(); ++f) {
     for (int k = 0; k < 3; ++k) {
       const int v = mesh.F(f, k);
       if (v < 0 || v >= n)
         throw error_at(where, fmt::format("face {} uses vertex {}, expected 0..{}", f, v, n - 1));
-      used[v] = 1;
+      used[to_size(v)] = 1;
     }
     if (mesh.F(f, 0) == mesh.F(f, 1) || mesh.F(f, 1) == mesh.F(f, 2) ||
         mesh.F(f, 0) == mesh.F(f, 2))
@@ -52,8 +53,8 @@ void check_components(const TriMesh& mesh, const std::string& where) {
   Eigen::VectorXi labels;
   const int count = connected_components(mesh, &labels);
   if (count <= 1) return;
-  std::vector<int> sizes(count, 0);
-  for (int v = 0; v < labels.size(); ++v) ++sizes[labels(v)];
+  std::vector<int> sizes(to_size(count), 0);
+  for (const int label : labels) ++sizes[to_size(label)];
   std::sort(sizes.rbegin(), sizes.rend());
   if (sizes.size() > 5) sizes.resize(5);
   throw error_at(where, fmt::format("the mesh has {} connected components (largest: {} vertices); "

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <vector>
 
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/adjacency.hpp"
 
 namespace mimic::geometry {
@@ -33,20 +34,20 @@ CleanReport clean_mesh(TriMesh& mesh) {
   const int n = mesh.vertex_count();
   // Weld by sorting: vertices of one position are adjacent in (position, index) order, and each
   // maps to the first (lowest index) of its run.
-  std::vector<int> order(static_cast<std::size_t>(n));
+  std::vector<int> order(to_size(n));
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
     const auto pa = position(mesh, a), pb = position(mesh, b);
     return pa != pb ? pa < pb : a < b;
   });
-  std::vector<int> remap(static_cast<std::size_t>(n));
+  Eigen::VectorXi remap(n);  // #V: the vertex each one is welded onto (itself if none)
   for (std::size_t k = 0; k < order.size(); ++k) {
     const int v = order[k];
     if (k > 0 && position(mesh, order[k - 1]) == position(mesh, v)) {
-      remap[static_cast<std::size_t>(v)] = remap[static_cast<std::size_t>(order[k - 1])];
+      remap[v] = remap[order[k - 1]];
       ++report.welded;
     } else {
-      remap[static_cast<std::size_t>(v)] = v;
+      remap[v] = v;
     }
   }
   // A weld that makes an edge of more than two faces between two vertices that already share a
@@ -56,18 +57,17 @@ CleanReport clean_mesh(TriMesh& mesh) {
   std::vector<std::vector<int>> ring;  // one-rings before welding, built when first needed
   auto share_a_neighbour = [&](int a, int b) {
     if (ring.empty()) {
-      ring.resize(static_cast<std::size_t>(n));
+      ring.resize(to_size(n));
       for (int f = 0; f < mesh.face_count(); ++f)
         for (int k = 0; k < 3; ++k)
-          for (int j = 1; j < 3; ++j)
-            ring[static_cast<std::size_t>(mesh.F(f, k))].push_back(mesh.F(f, (k + j) % 3));
+          for (int j = 1; j < 3; ++j) ring[to_size(mesh.F(f, k))].push_back(mesh.F(f, (k + j) % 3));
       for (auto& r : ring) {
         std::sort(r.begin(), r.end());
         r.erase(std::unique(r.begin(), r.end()), r.end());
       }
     }
-    const auto& ra = ring[static_cast<std::size_t>(a)];
-    const auto& rb = ring[static_cast<std::size_t>(b)];
+    const auto& ra = ring[to_size(a)];
+    const auto& rb = ring[to_size(b)];
     std::vector<int> common;
     std::set_intersection(ra.begin(), ra.end(), rb.begin(), rb.end(), std::back_inserter(common));
     return !common.empty();
@@ -117,7 +117,7 @@ CleanReport clean_mesh(TriMesh& mesh) {
     F.row(kept++) << a, b, c;
   }
   F.conservativeResize(kept, 3);
-  std::vector<int> index(n, -1);
+  Eigen::VectorXi index = Eigen::VectorXi::Constant(n, -1);  // #V: old vertex -> new, -1 dropped
   for (int f = 0; f < kept; ++f)
     for (int k = 0; k < 3; ++k) index[F(f, k)] = 0;
   int next = 0;

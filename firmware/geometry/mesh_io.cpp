@@ -109,7 +109,7 @@ TriMesh read_off(const std::filesystem::path& path) {
     poly.resize(static_cast<std::size_t>(n));
     for (auto& i : poly) i = static_cast<int>(in.integer("a vertex index", 0, nv - 1));
     in.skip_line();  // optional colour values follow the indices on the polygon's line
-    for (long long k = 1; k + 1 < n; ++k)
+    for (std::size_t k = 1; k + 1 < poly.size(); ++k)  // a fan of the polygon's triangles
       faces.insert(faces.end(), {poly[0], poly[k], poly[k + 1]});
   }
   mesh.F = Eigen::Map<const Faces>(faces.data(), static_cast<Eigen::Index>(faces.size() / 3), 3);

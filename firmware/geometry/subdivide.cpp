@@ -4,6 +4,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/adjacency.hpp"
 
 namespace mimic::geometry {
@@ -26,7 +27,7 @@ EdgeTable edge_table(const TriMesh& mesh) {
         t.ends.push_back({a, b});
         t.opposite.push_back({c, -1});
       } else {
-        t.opposite[it->second][1] = c;
+        t.opposite[to_size(it->second)][1] = c;
       }
     }
   }
@@ -43,15 +44,15 @@ TriMesh loop_subdivide(const TriMesh& mesh) {
   out.V.setZero(nv + ne, 3);
 
   // Old vertices: interior rule over the one-ring, boundary rule over the two boundary neighbours.
-  std::vector<int> valence(nv, 0), boundary_count(nv, 0);
+  Eigen::VectorXi valence = Eigen::VectorXi::Zero(nv), boundary_count = Eigen::VectorXi::Zero(nv);
   Vertices ring_sum = Vertices::Zero(nv, 3), boundary_sum = Vertices::Zero(nv, 3);
   for (int e = 0; e < ne; ++e) {
-    const auto [a, b] = edges.ends[e];
+    const auto [a, b] = edges.ends[to_size(e)];
     ++valence[a];
     ++valence[b];
     ring_sum.row(a) += mesh.V.row(b);
     ring_sum.row(b) += mesh.V.row(a);
-    if (edges.opposite[e][1] < 0) {
+    if (edges.opposite[to_size(e)][1] < 0) {
       ++boundary_count[a];
       ++boundary_count[b];
       boundary_sum.row(a) += mesh.V.row(b);
@@ -71,8 +72,8 @@ TriMesh loop_subdivide(const TriMesh& mesh) {
   }
   // Edge points.
   for (int e = 0; e < ne; ++e) {
-    const auto [a, b] = edges.ends[e];
-    const auto [c, d] = edges.opposite[e];
+    const auto [a, b] = edges.ends[to_size(e)];
+    const auto [c, d] = edges.opposite[to_size(e)];
     if (d < 0) {
       out.V.row(nv + e) = 0.5 * (mesh.V.row(a) + mesh.V.row(b));
     } else {

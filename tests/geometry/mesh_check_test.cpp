@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/adjacency.hpp"
 #include "firmware/geometry/mesh_clean.hpp"
 #include "tests/geometry/test_meshes.hpp"
@@ -147,6 +148,7 @@ TEST(Adjacency, FaceNeighboursAreMutualAndComponentsCounted) {
       EXPECT_TRUE(FF(g, 0) == f || FF(g, 1) == f || FF(g, 2) == f);
     }
   const auto adj = mimic::geometry::vertex_adjacency(m);
-  EXPECT_EQ(adj.neighbors.size(), 3u * m.face_count());  // closed: #E = 3#F/2, two directions
+  EXPECT_EQ(adj.neighbors.size(),
+            3 * mimic::to_size(m.face_count()));  // closed: #E = 3#F/2, two directions
   EXPECT_EQ(mimic::geometry::connected_components(two_tetrahedra()), 2);
 }

@@ -4,6 +4,7 @@
 #include <map>
 #include <utility>
 
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/mesh.hpp"
 
 namespace mimic::test {
@@ -25,7 +26,7 @@ inline geometry::TriMesh icosphere(int levels) {
       const auto key = std::minmax(a, b);
       auto it = mid.find(key);
       if (it != mid.end()) return it->second;
-      V.push_back((V[a] + V[b]).normalized());
+      V.push_back((V[to_size(a)] + V[to_size(b)]).normalized());
       return mid[key] = static_cast<int>(V.size()) - 1;
     };
     std::vector<std::array<int, 3>> next;
