@@ -13,6 +13,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/deform/quality.hpp"
 #include "firmware/deform/solver_rotation.hpp"
@@ -29,7 +30,7 @@ namespace {
 // Lpos: x^T Lpos x = sum over undirected edges w_ij |x_i - x_j|^2 (positive semi-definite).
 Sparse positive_laplacian(const ArapSpokes& s, int n) {
   std::vector<Eigen::Triplet<double>> t;
-  t.reserve(static_cast<std::size_t>(s.neighbor.size()) + n);
+  t.reserve(to_size(s.neighbor.size() + n));
   for (int i = 0; i < n; ++i) {
     double diag = 0.0;
     for (int k = s.offset(i); k < s.offset(i + 1); ++k) {

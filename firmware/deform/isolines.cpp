@@ -4,10 +4,12 @@
 #include <numeric>
 #include <queue>
 
+#include "firmware/core/index.hpp"
+
 namespace mimic::deform {
 namespace {
 
-int find_root(std::vector<int>& parent, int x) {
+int find_root(Eigen::VectorXi& parent, int x) {
   while (parent[x] != x) x = parent[x] = parent[parent[x]];
   return x;
 }
@@ -30,29 +32,28 @@ Eigen::VectorXi propagate(const geometry::TriMesh& mesh, const geometry::VertexA
                           const Eigen::VectorXi& band, std::vector<Seed> all_seeds) {
   const int n = mesh.vertex_count();
   Eigen::VectorXi label = Eigen::VectorXi::Constant(n, -1);
-  std::vector<int> component(static_cast<std::size_t>(n), -1);
+  Eigen::VectorXi component = Eigen::VectorXi::Constant(n, -1);  // #V: its band component
   std::vector<int> stack;
   int components = 0;
   for (int v0 = 0; v0 < n; ++v0) {
-    if (component[static_cast<std::size_t>(v0)] >= 0) continue;
-    component[static_cast<std::size_t>(v0)] = components;
+    if (component[v0] >= 0) continue;
+    component[v0] = components;
     stack.push_back(v0);
     while (!stack.empty()) {
       const int v = stack.back();
       stack.pop_back();
-      for (int k = adj.offsets[v]; k < adj.offsets[v + 1]; ++k) {
-        const int w = adj.neighbors[k];
-        if (band(w) != band(v) || component[static_cast<std::size_t>(w)] >= 0) continue;
-        component[static_cast<std::size_t>(w)] = components;
+      for (const int w : csr_row(adj.offsets, adj.neighbors, v)) {
+        if (band(w) != band(v) || component[w] >= 0) continue;
+        component[w] = components;
         stack.push_back(w);
       }
     }
     ++components;
   }
   constexpr int kNone = -1, kSeveral = -2;
-  std::vector<int> only(static_cast<std::size_t>(components), kNone);
+  Eigen::VectorXi only = Eigen::VectorXi::Constant(components, kNone);  // per component: its label
   for (const Seed& s : all_seeds) {
-    int& o = only[static_cast<std::size_t>(component[static_cast<std::size_t>(s.vertex)])];
+    int& o = only[component[s.vertex]];
     if (o == kNone) {
       o = s.label;
     } else if (o != s.label) {
@@ -60,15 +61,14 @@ Eigen::VectorXi propagate(const geometry::TriMesh& mesh, const geometry::VertexA
     }
   }
   for (int v = 0; v < n; ++v) {
-    const int o = only[static_cast<std::size_t>(component[static_cast<std::size_t>(v)])];
+    const int o = only[component[v]];
     if (o >= 0) label(v) = o;
   }
   std::vector<Seed> seeds;
   for (const Seed& s : all_seeds) {
-    if (only[static_cast<std::size_t>(component[static_cast<std::size_t>(s.vertex)])] == kSeveral)
-      seeds.push_back(s);
+    if (only[component[s.vertex]] == kSeveral) seeds.push_back(s);
   }
-  std::vector<double> best(n, std::numeric_limits<double>::infinity());
+  Eigen::VectorXd best = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
   std::priority_queue<Seed, std::vector<Seed>, std::greater<>> queue(std::greater<>{},
                                                                      std::move(seeds));
   while (!queue.empty()) {
@@ -76,8 +76,7 @@ Eigen::VectorXi propagate(const geometry::TriMesh& mesh, const geometry::VertexA
     queue.pop();
     if (label(s.vertex) >= 0) continue;
     label(s.vertex) = s.label;
-    for (int k = adj.offsets[s.vertex]; k < adj.offsets[s.vertex + 1]; ++k) {
-      const int w = adj.neighbors[k];
+    for (const int w : csr_row(adj.offsets, adj.neighbors, s.vertex)) {
       if (band(w) != band(s.vertex) || label(w) >= 0) continue;
       const double d = s.distance + (mesh.V.row(w) - mesh.V.row(s.vertex)).norm();
       if (d < best[w]) {
@@ -110,22 +109,24 @@ Eigen::VectorXi isovalue_bands(const Eigen::VectorXd& h, const Eigen::VectorXd& 
 IsolineLoops isoline_loops(const geometry::TriMesh& mesh, const geometry::FaceAdjacency& FF,
                            const Eigen::VectorXi& band, int isovalue_count) {
   IsolineLoops out;
-  out.triangles.resize(isovalue_count);
-  out.loop.resize(isovalue_count);
-  out.loop_count.assign(isovalue_count, 0);
+  out.triangles.resize(to_size(isovalue_count));
+  out.loop.resize(to_size(isovalue_count));
+  out.loop_count.assign(to_size(isovalue_count), 0);
   for (int f = 0; f < mesh.face_count(); ++f) {
     const int b0 = band(mesh.F(f, 0)), b1 = band(mesh.F(f, 1)), b2 = band(mesh.F(f, 2));
     const int lo = std::min({b0, b1, b2}), hi = std::max({b0, b1, b2});
-    for (int j = lo; j < hi; ++j) out.triangles[j].push_back(f);
+    for (int j = lo; j < hi; ++j) out.triangles[to_size(j)].push_back(f);
   }
-  std::vector<int> slot(mesh.face_count(), -1);
+  // Per face: its index among the crossed triangles of the isovalue at hand (-1: not crossed).
+  Eigen::VectorXi slot = Eigen::VectorXi::Constant(mesh.F.rows(), -1);
   for (int j = 0; j < isovalue_count; ++j) {
-    const std::vector<int>& tris = out.triangles[j];
-    for (int i = 0; i < static_cast<int>(tris.size()); ++i) slot[tris[i]] = i;
-    std::vector<int> parent(tris.size());
+    const std::vector<int>& tris = out.triangles[to_size(j)];
+    const int count = static_cast<int>(tris.size());
+    for (int i = 0; i < count; ++i) slot[tris[to_size(i)]] = i;
+    Eigen::VectorXi parent(count);  // union-find over the crossed triangles
     std::iota(parent.begin(), parent.end(), 0);
-    for (int i = 0; i < static_cast<int>(tris.size()); ++i) {
-      const int f = tris[i];
+    for (int i = 0; i < count; ++i) {
+      const int f = tris[to_size(i)];
       for (int k = 0; k < 3; ++k) {
         const int a = band(mesh.F(f, (k + 1) % 3)), b = band(mesh.F(f, (k + 2) % 3));
         const int g = FF(f, k);
@@ -135,12 +136,14 @@ IsolineLoops isoline_loops(const geometry::TriMesh& mesh, const geometry::FaceAd
       }
     }
     // Loops numbered in order of their first (lowest-index) triangle: reproducible.
-    std::vector<int> id(tris.size(), -1);
-    out.loop[j].resize(tris.size());
-    for (int i = 0; i < static_cast<int>(tris.size()); ++i) {
+    Eigen::VectorXi id = Eigen::VectorXi::Constant(count, -1);  // per root: its loop
+    std::vector<int>& loop = out.loop[to_size(j)];
+    int& loop_count = out.loop_count[to_size(j)];
+    loop.resize(tris.size());
+    for (int i = 0; i < count; ++i) {
       const int r = find_root(parent, i);
-      if (id[r] < 0) id[r] = out.loop_count[j]++;
-      out.loop[j][i] = id[r];
+      if (id[r] < 0) id[r] = loop_count++;
+      loop[to_size(i)] = id[r];
     }
     for (int f : tris) slot[f] = -1;
   }
@@ -153,13 +156,16 @@ NearestLoops nearest_loops(const geometry::TriMesh& mesh,
                            const IsolineLoops& loops) {
   // Labels encode (isovalue, loop) as an offset into a running numbering per isovalue.
   const int n_iso = static_cast<int>(isovalues.size());
-  std::vector<int> first(n_iso + 1, 0);
-  for (int j = 0; j < n_iso; ++j) first[j + 1] = first[j] + loops.loop_count[j];
+  std::vector<int> first(to_size(n_iso) + 1, 0);
+  for (std::size_t j = 0; j < to_size(n_iso); ++j) first[j + 1] = first[j] + loops.loop_count[j];
   std::vector<Seed> lower_seeds, upper_seeds;
   for (int j = 0; j < n_iso; ++j) {
-    for (std::size_t i = 0; i < loops.triangles[j].size(); ++i) {
-      const int f = loops.triangles[j][i];
-      const int label = first[j] + loops.loop[j][i];
+    const std::vector<int>& tris = loops.triangles[to_size(j)];
+    const std::vector<int>& loop = loops.loop[to_size(j)];
+    const int first_label = first[to_size(j)];
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+      const int f = tris[i];
+      const int label = first_label + loop[i];
       for (int k = 0; k < 3; ++k) {
         int u = mesh.F(f, (k + 1) % 3), v = mesh.F(f, (k + 2) % 3);
         if (band(u) > band(v)) std::swap(u, v);
@@ -182,7 +188,7 @@ NearestLoops nearest_loops(const geometry::TriMesh& mesh,
       if (l < 0) continue;
       const int j =
           static_cast<int>(std::upper_bound(first.begin(), first.end(), l) - first.begin()) - 1;
-      l -= first[j];
+      l -= first[to_size(j)];
     }
   return out;
 }

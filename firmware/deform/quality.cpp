@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/deform/solver_rotation.hpp"
 #include "firmware/geometry/laplacian.hpp"
 
@@ -29,13 +30,14 @@ ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& L) {
       }
     }
   }
-  const double floor = positive_count > 0 ? 1e-6 * positive_sum / positive_count : 1e-6;
+  const double floor =
+      positive_count > 0 ? 1e-6 * positive_sum / static_cast<double>(positive_count) : 1e-6;
   ArapSpokes s;
   s.offset.resize(nv + 1);
   std::vector<int> nb;
   std::vector<double> w;
-  nb.reserve(L.nonZeros());
-  w.reserve(L.nonZeros());
+  nb.reserve(to_size(L.nonZeros()));
+  w.reserve(to_size(L.nonZeros()));
   // L is symmetric: column j lists the neighbours of j.
   for (int j = 0; j < L.outerSize(); ++j) {
     s.offset(j) = static_cast<int>(nb.size());

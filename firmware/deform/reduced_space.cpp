@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/deform/blend.hpp"
 #include "firmware/deform/isolines.hpp"
 
@@ -96,18 +97,21 @@ void fill_skin(const Eigen::MatrixXd& E, const std::vector<FieldIsolines>& field
   space.skin_index.resize(nv, 2 * n_e);
   space.skin_weight.resize(nv, 2 * n_e);
   for (int i = 0; i < n_e; ++i) {
-    const FieldIsolines& f = fields[i];
+    const FieldIsolines& f = fields[to_size(i)];
+    const std::vector<int>& first_control = first[to_size(i)];  // per isovalue of field i
     const int n_iso = static_cast<int>(f.isovalues.size());
     const double w = space.field_weights(i);
     for (Eigen::Index v = 0; v < nv; ++v) {
       const int b = f.band(v);
       int lower = -1, upper = -1;
       if (mode == ControlMode::per_loop) {
-        if (b >= 1 && f.nearest.lower(v) >= 0) lower = first[i][b - 1] + f.nearest.lower(v);
-        if (b < n_iso && f.nearest.upper(v) >= 0) upper = first[i][b] + f.nearest.upper(v);
+        if (b >= 1 && f.nearest.lower(v) >= 0)
+          lower = first_control[to_size(b - 1)] + f.nearest.lower(v);
+        if (b < n_iso && f.nearest.upper(v) >= 0)
+          upper = first_control[to_size(b)] + f.nearest.upper(v);
       } else {
-        if (b >= 1) lower = first[i][b - 1];
-        if (b < n_iso) upper = first[i][b];
+        if (b >= 1) lower = first_control[to_size(b - 1)];
+        if (b < n_iso) upper = first_control[to_size(b)];
       }
       double s = 0.0;
       if (lower >= 0 && upper >= 0) {
@@ -144,18 +148,18 @@ ReducedSpace reduced_space_from_fields(const geometry::TriMesh& mesh,
   const geometry::FaceAdjacency FF = geometry::face_adjacency(mesh);
   const geometry::VertexAdjacency adjacency = geometry::vertex_adjacency(mesh);
   const int n_e = space.field_count();
-  std::vector<FieldIsolines> per_field(n_e);
+  std::vector<FieldIsolines> per_field(to_size(n_e));
   // Fields are independent: split them over the threads (the bake may use both cores).
   const int workers = std::clamp(threads, 1, n_e);
   std::vector<std::thread> pool;
-  std::vector<std::exception_ptr> failure(workers);
+  std::vector<std::exception_ptr> failure(to_size(workers));
   for (int t = 0; t < workers; ++t)
     pool.emplace_back([&, t] {
       try {
         for (int i = t; i < n_e; i += workers)
-          per_field[i] = field_isolines(mesh, FF, adjacency, space.E.col(i), options);
+          per_field[to_size(i)] = field_isolines(mesh, FF, adjacency, space.E.col(i), options);
       } catch (...) {
-        failure[t] = std::current_exception();
+        failure[to_size(t)] = std::current_exception();
       }
     });
   for (auto& th : pool) th.join();
@@ -163,7 +167,8 @@ ReducedSpace reduced_space_from_fields(const geometry::TriMesh& mesh,
     if (f) std::rethrow_exception(f);
 
   space.isovalues.resize(n_e, options.isolines);
-  for (int i = 0; i < n_e; ++i) space.isovalues.row(i) = per_field[i].isovalues.transpose();
+  for (int i = 0; i < n_e; ++i)
+    space.isovalues.row(i) = per_field[to_size(i)].isovalues.transpose();
   const auto first = number_controls(per_field, options.controls, space.controls);
   if (space.controls.size() > std::numeric_limits<std::uint16_t>::max())
     throw Error(
@@ -180,7 +185,7 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> blend_matrix(const geometry::TriMes
   const int nv = mesh.vertex_count();
   const int K = space.slots();
   std::vector<Eigen::Triplet<double>> t;
-  t.reserve(static_cast<std::size_t>(nv) * K * 4);
+  t.reserve(to_size(nv) * to_size(K) * 4);
   for (int v = 0; v < nv; ++v)
     for (int k = 0; k < K; ++k) {
       const double w = space.skin_weight(v, k);
@@ -195,9 +200,10 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> blend_matrix(const geometry::TriMes
 }
 
 std::vector<float> identity_transforms(int transform_count) {
-  std::vector<float> T(static_cast<std::size_t>(transform_count) * kTransformFloats, 0.0f);
-  for (int t = 0; t < transform_count; ++t)
-    for (int r = 0; r < 3; ++r) T[t * kTransformFloats + r * 4 + r] = 1.0f;
+  const std::size_t count = to_size(transform_count);
+  std::vector<float> T(count * kTransformFloats, 0.0f);
+  for (std::size_t t = 0; t < count; ++t)
+    for (std::size_t r = 0; r < 3; ++r) T[t * kTransformFloats + r * 4 + r] = 1.0f;
   return T;
 }
 

@@ -19,6 +19,7 @@
 #include <Eigen/SparseCore>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/quality.hpp"
 #include "firmware/geometry/laplacian.hpp"
@@ -316,9 +317,8 @@ SolverData paper_solver_data(const TriMesh& mesh, const ReducedSpace& space,
   for (int c = 0; c < space.crossed_count(); ++c) {
     const int f = space.crossed(c);
     seen.clear();
-    for (int q = space.crossed_offsets[static_cast<std::size_t>(c)];
-         q < space.crossed_offsets[static_cast<std::size_t>(c) + 1]; ++q) {
-      const int g = group_of(space.crossed_controls[static_cast<std::size_t>(q)]);
+    for (const std::int32_t control : csr_row(space.crossed_offsets, space.crossed_controls, c)) {
+      const int g = group_of(control);
       if (std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
       seen.push_back(g);
       for (int e = 0; e < 3; ++e) {

@@ -6,6 +6,7 @@
 #include <random>
 #include <vector>
 
+#include "firmware/core/index.hpp"
 #include "firmware/deform/blend.hpp"
 
 namespace mimic::deform {
@@ -31,17 +32,14 @@ TEST(Blend, MatchesAPlainLoopForEverySlotCount) {
     for (int v = 0; v < nv; ++v)
       for (int r = 0; r < 3; ++r) {
         double x = 0.0;
+        const std::size_t at = to_size(3 * v);  // vertex v in rest and out
         for (int k = 0; k < slots; ++k) {
-          const float* t =
-              &T[static_cast<std::size_t>(index[static_cast<std::size_t>(v * slots + k)]) *
-                     kTransformFloats +
-                 4 * r];
-          const double p =
-              t[0] * rest[3 * v] + t[1] * rest[3 * v + 1] + t[2] * rest[3 * v + 2] + t[3];
-          x += weight[static_cast<std::size_t>(v * slots + k)] * p;
+          const std::size_t slot = to_size(v * slots + k);
+          const float* t = &T[std::size_t{index[slot]} * kTransformFloats + to_size(4 * r)];
+          const double p = t[0] * rest[at] + t[1] * rest[at + 1] + t[2] * rest[at + 2] + t[3];
+          x += weight[slot] * p;
         }
-        EXPECT_NEAR(out[static_cast<std::size_t>(3 * v + r)], x, 1e-5)
-            << "slots " << slots << " vertex " << v;
+        EXPECT_NEAR(out[at + to_size(r)], x, 1e-5) << "slots " << slots << " vertex " << v;
       }
   }
 }

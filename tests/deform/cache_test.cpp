@@ -11,6 +11,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/deform/reduced_space.hpp"
 #include "firmware/geometry/laplacian.hpp"
 #include "firmware/geometry/mesh_io.hpp"
@@ -110,12 +111,13 @@ TEST(Cache, RoundTripMapsEveryArrayUnchanged) {
   EXPECT_EQ(c.info().params.fields, 8);
   const BlendSkin s = c.skin();
   EXPECT_EQ(s.slots, 16);
-  for (int i = 0; i < s.vertex_count * s.slots; ++i) {
+  for (std::size_t i = 0; i < mimic::to_size(s.vertex_count * s.slots); ++i) {
     ASSERT_EQ(s.index[i], f.space.skin_index.data()[i]);
     ASSERT_EQ(s.weight[i], f.space.skin_weight.data()[i]);
   }
   for (int v = 0; v < c.vertex_count(); ++v)
-    for (int k = 0; k < 3; ++k) ASSERT_EQ(c.rest()[3 * v + k], static_cast<float>(f.mesh.V(v, k)));
+    for (int k = 0; k < 3; ++k)
+      ASSERT_EQ(c.rest()[mimic::to_size(3 * v + k)], static_cast<float>(f.mesh.V(v, k)));
   // Sections are 64-byte aligned in the mapping: usable in place.
   for (const SectionView& v : c.sections())
     EXPECT_EQ(reinterpret_cast<std::uintptr_t>(v.data) % 64, 0u) << v.name;

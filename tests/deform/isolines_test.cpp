@@ -4,6 +4,7 @@
 
 #include <set>
 
+#include "firmware/core/index.hpp"
 #include "tests/geometry/test_meshes.hpp"
 
 using mimic::deform::evenly_spaced_isovalues;
@@ -29,7 +30,8 @@ TEST(Isolines, HeightFieldOnASphereCutsOneLoopAtTheRightTriangles) {
   const Eigen::VectorXi band = isovalue_bands(h, iso);
   const auto loops = isoline_loops(m, mimic::geometry::face_adjacency(m), band, 10);
   for (int j = 0; j < 10; ++j) {
-    EXPECT_EQ(loops.loop_count[j], 1) << j;
+    const std::vector<int>& tris = loops.triangles[mimic::to_size(j)];
+    EXPECT_EQ(loops.loop_count[mimic::to_size(j)], 1) << j;
     // Exactly the triangles with vertices on both sides of the isovalue.
     std::set<int> expected;
     for (int f = 0; f < m.face_count(); ++f) {
@@ -37,7 +39,7 @@ TEST(Isolines, HeightFieldOnASphereCutsOneLoopAtTheRightTriangles) {
       const double hi = std::max({h(m.F(f, 0)), h(m.F(f, 1)), h(m.F(f, 2))});
       if (lo < iso(j) && hi >= iso(j)) expected.insert(f);
     }
-    EXPECT_EQ(std::set<int>(loops.triangles[j].begin(), loops.triangles[j].end()), expected) << j;
+    EXPECT_EQ(std::set<int>(tris.begin(), tris.end()), expected) << j;
   }
   // The equator (h near 0) is a long loop: more crossed triangles than near the poles.
   EXPECT_GT(loops.triangles[5].size(), 2 * loops.triangles[0].size());
@@ -52,7 +54,7 @@ TEST(Isolines, StandingTorusHasTwoLoopsBetweenTheHoleAndOneAbove) {
   const auto loops = isoline_loops(m, mimic::geometry::face_adjacency(m), band, 10);
   for (int j = 0; j < 10; ++j) {
     const int expected = std::abs(iso(j)) < R - r ? 2 : 1;
-    EXPECT_EQ(loops.loop_count[j], expected) << "isovalue " << iso(j);
+    EXPECT_EQ(loops.loop_count[mimic::to_size(j)], expected) << "isovalue " << iso(j);
   }
   // Nearest loops: a vertex in a two-loop band picks the loop on its own side (x sign).
   const auto nearest =
@@ -60,12 +62,14 @@ TEST(Isolines, StandingTorusHasTwoLoopsBetweenTheHoleAndOneAbove) {
   for (int v = 0; v < m.vertex_count(); ++v) {
     const int b = band(v);
     // Near x = 0 (over the top of the ring) both loops are about as near: no expectation there.
-    if (b < 1 || b > 9 || loops.loop_count[b - 1] != 2 || std::abs(m.V(v, 0)) < 0.3) continue;
+    if (b < 1 || b > 9 || loops.loop_count[mimic::to_size(b - 1)] != 2 || std::abs(m.V(v, 0)) < 0.3)
+      continue;
     ASSERT_GE(nearest.lower(v), 0) << v;
     // The loop's side: the x of its first triangle's first vertex.
-    const auto& tris = loops.triangles[b - 1];
-    const auto it = std::find(loops.loop[b - 1].begin(), loops.loop[b - 1].end(), nearest.lower(v));
-    const int f = tris[it - loops.loop[b - 1].begin()];
+    const auto& tris = loops.triangles[mimic::to_size(b - 1)];
+    const auto& loop = loops.loop[mimic::to_size(b - 1)];
+    const auto it = std::find(loop.begin(), loop.end(), nearest.lower(v));
+    const int f = tris[mimic::to_size(it - loop.begin())];
     EXPECT_GT(m.V(m.F(f, 0), 0) * m.V(v, 0), 0.0) << v;
   }
   // Outside the outermost isovalues only one side exists.

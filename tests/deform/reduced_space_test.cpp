@@ -5,6 +5,7 @@
 #include <random>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/deform/blend.hpp"
 #include "firmware/geometry/laplacian.hpp"
 #include "tests/geometry/test_meshes.hpp"
@@ -24,9 +25,9 @@ ReducedSpace build_reduced_space(const mimic::geometry::TriMesh& m, const Reduce
 }
 
 std::vector<float> rest_of(const mimic::geometry::TriMesh& m) {
-  std::vector<float> r(m.V.size());
+  std::vector<float> r(mimic::to_size(m.V.size()));
   for (int v = 0; v < m.vertex_count(); ++v)
-    for (int c = 0; c < 3; ++c) r[3 * v + c] = static_cast<float>(m.V(v, c));
+    for (int c = 0; c < 3; ++c) r[mimic::to_size(3 * v + c)] = static_cast<float>(m.V(v, c));
   return r;
 }
 
@@ -56,8 +57,8 @@ TEST(ReducedSpace, SkinRowsSumToOneAndIndexValidControls) {
   // Crossed-triangle lists point at controls of isolines that do cross them.
   ASSERT_EQ(s.crossed_offsets.size(), static_cast<std::size_t>(s.crossed_count()) + 1);
   for (int c = 0; c < s.crossed_count(); ++c)
-    for (int k = s.crossed_offsets[c]; k < s.crossed_offsets[c + 1]; ++k) {
-      const Control& ctl = s.controls[s.crossed_controls[k]];
+    for (const std::int32_t control : mimic::csr_row(s.crossed_offsets, s.crossed_controls, c)) {
+      const Control& ctl = s.controls[mimic::to_size(control)];
       const double iso = s.isovalues(ctl.field, ctl.isovalue);
       double lo = 1e300, hi = -1e300;
       for (int j = 0; j < 3; ++j) {
@@ -93,15 +94,16 @@ TEST(ReducedSpace, IdentityTransformsReproduceTheRestPose) {
     std::vector<float> out(rest.size());
     blend_vertices(skin_of(s, rest), T, out);
     double worst = 0;
-    for (std::size_t i = 0; i < out.size(); ++i)
-      worst = std::max(worst, std::abs(double(out[i]) - m.V(i / 3, i % 3)));
+    for (int v = 0; v < m.vertex_count(); ++v)
+      for (int c = 0; c < 3; ++c)
+        worst = std::max(worst, std::abs(double(out[mimic::to_size(3 * v + c)]) - m.V(v, c)));
     EXPECT_LT(worst, 1e-6 * diag);
     // The same through the sparse W: X_c = W R_c.
     const auto W = blend_matrix(m, s);
     for (int c = 0; c < 3; ++c) {
       Eigen::VectorXd Rc(4 * s.transform_count());
       for (int t = 0; t < s.transform_count(); ++t)
-        for (int a = 0; a < 4; ++a) Rc(4 * t + a) = T[12 * t + 4 * c + a];
+        for (int a = 0; a < 4; ++a) Rc(4 * t + a) = T[mimic::to_size(12 * t + 4 * c + a)];
       EXPECT_LT((W * Rc - m.V.col(c)).cwiseAbs().maxCoeff(), 1e-6 * diag);
     }
   }
@@ -113,7 +115,7 @@ TEST(ReducedSpace, BlendMatchesTheSparseMatrixForRandomTransforms) {
   const std::vector<float> rest = rest_of(m);
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> d(-1.0f, 1.0f);
-  std::vector<float> T(12 * s.transform_count());
+  std::vector<float> T(12 * mimic::to_size(s.transform_count()));
   for (float& x : T) x = d(rng);
   std::vector<float> out(rest.size());
   blend_vertices(skin_of(s, rest), T, out);
@@ -121,9 +123,10 @@ TEST(ReducedSpace, BlendMatchesTheSparseMatrixForRandomTransforms) {
   for (int c = 0; c < 3; ++c) {
     Eigen::VectorXd Rc(4 * s.transform_count());
     for (int t = 0; t < s.transform_count(); ++t)
-      for (int a = 0; a < 4; ++a) Rc(4 * t + a) = T[12 * t + 4 * c + a];
+      for (int a = 0; a < 4; ++a) Rc(4 * t + a) = T[mimic::to_size(12 * t + 4 * c + a)];
     const Eigen::VectorXd x = W * Rc;
-    for (int v = 0; v < m.vertex_count(); ++v) EXPECT_NEAR(out[3 * v + c], x(v), 2e-5) << v;
+    for (int v = 0; v < m.vertex_count(); ++v)
+      EXPECT_NEAR(out[mimic::to_size(3 * v + c)], x(v), 2e-5) << v;
   }
   // A common affine transform of every control moves the mesh by that transform (rows sum to 1).
   for (int t = 0; t < s.transform_count(); ++t) {
@@ -132,9 +135,10 @@ TEST(ReducedSpace, BlendMatchesTheSparseMatrixForRandomTransforms) {
   }
   blend_vertices(skin_of(s, rest), T, out);
   for (int v = 0; v < m.vertex_count(); ++v) {
-    EXPECT_NEAR(out[3 * v + 0], -m.V(v, 1) + 0.5, 1e-5);
-    EXPECT_NEAR(out[3 * v + 1], m.V(v, 0) - 2.0, 1e-5);
-    EXPECT_NEAR(out[3 * v + 2], 2.0 * m.V(v, 2) + 1.0, 1e-5);
+    const std::size_t at = mimic::to_size(3 * v);
+    EXPECT_NEAR(out[at + 0], -m.V(v, 1) + 0.5, 1e-5);
+    EXPECT_NEAR(out[at + 1], m.V(v, 0) - 2.0, 1e-5);
+    EXPECT_NEAR(out[at + 2], 2.0 * m.V(v, 2) + 1.0, 1e-5);
   }
 }
 

@@ -7,6 +7,7 @@
 
 #include <Eigen/SparseCore>
 
+#include "firmware/core/index.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/quality.hpp"
@@ -72,9 +73,8 @@ TEST_F(SolverData_, PaperMatricesMatchTheSparseProducts) {
     }
   for (int c = 0; c < space_.crossed_count(); ++c) {
     std::vector<int> seen;
-    for (int q = space_.crossed_offsets[static_cast<std::size_t>(c)];
-         q < space_.crossed_offsets[static_cast<std::size_t>(c) + 1]; ++q) {
-      const int g = group_of(space_.crossed_controls[static_cast<std::size_t>(q)]);
+    for (const std::int32_t control : csr_row(space_.crossed_offsets, space_.crossed_controls, c)) {
+      const int g = group_of(control);
       if (std::find(seen.begin(), seen.end(), g) != seen.end()) continue;
       seen.push_back(g);
       const int f = space_.crossed(c);

@@ -95,7 +95,7 @@ TEST_P(SampleQuality, ArapSolverMeetsTheTargetsAndPaperIsReported) {
 INSTANTIATE_TEST_SUITE_P(Characters, SampleQuality,
                          ::testing::Values(Sample{"armadillo", 6.6}, Sample{"man", 2.5},
                                            Sample{"diplodocus", 2.5}),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 }  // namespace
 }  // namespace mimic::deform
