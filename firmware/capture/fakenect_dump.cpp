@@ -162,7 +162,7 @@ std::vector<std::uint16_t> read_depth_file(const fs::path& path) {
   check_size(bytes, header, kDepthDataBytes, path);
   std::vector<std::uint16_t> raw(kDepthPixels);
   std::memcpy(raw.data(), bytes.data() + header, kDepthDataBytes);  // host order, as fakenect
-  for (int i = 0; i < kDepthPixels; ++i)
+  for (std::size_t i = 0; i < raw.size(); ++i)
     if (raw[i] > kMaxDisparity)
       throw error_at(path.string(),
                      fmt::format("pixel (u {}, v {}) holds {}, above the 11-bit maximum 2047",

@@ -25,7 +25,7 @@ std::uint16_t mm_to_disparity(double z_mm) {
 namespace {
 DisparityTable make_table() {
   DisparityTable t{};
-  for (int r = 0; r < 2048; ++r) {
+  for (std::size_t r = 0; r < t.size(); ++r) {
     const double mm = disparity_to_mm(static_cast<std::uint16_t>(r));
     t[r] = mm > 65535.0 ? 0 : static_cast<std::uint16_t>(std::lround(mm));
   }

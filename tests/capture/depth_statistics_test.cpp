@@ -9,6 +9,7 @@
 
 #include "firmware/capture/depth_frame.hpp"
 #include "firmware/capture/sensor_model.hpp"
+#include "firmware/core/index.hpp"
 
 namespace mimic::capture {
 namespace {
@@ -19,7 +20,7 @@ std::vector<std::uint16_t> block_frame(int left, int right) {
   std::vector<std::uint16_t> raw(kDepthPixels, mm_to_disparity(3000));
   for (int v = 0; v < kDepthHeight; ++v)
     for (int u = 0; u < kDepthWidth; ++u) {
-      auto& p = raw[v * kDepthWidth + u];
+      auto& p = raw[to_size(v * kDepthWidth + u)];
       if (u >= 200 && u < 400)
         p = mm_to_disparity(1500);
       else if ((u >= 200 - left && u < 200) || (u >= 400 && u < 400 + right))

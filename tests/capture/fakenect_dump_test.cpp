@@ -12,11 +12,17 @@
 #include "firmware/capture/sensor_model.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 
 namespace mimic::capture {
 namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
+
+// The device timestamp write_dump gives frame k.
+std::uint32_t timestamp_of(int k) {
+  return 1000u + 2000000u * static_cast<std::uint32_t>(k);
+}
 
 class DumpTest : public ::testing::Test {
  protected:
@@ -31,7 +37,7 @@ class DumpTest : public ::testing::Test {
   std::vector<std::uint16_t> ramp(int seed) const {
     std::vector<std::uint16_t> raw(kDepthPixels);
     for (int i = 0; i < kDepthPixels; ++i)
-      raw[i] = static_cast<std::uint16_t>((i * 7 + seed) % 2048);
+      raw[to_size(i)] = static_cast<std::uint16_t>((i * 7 + seed) % 2048);
     return raw;
   }
   // A 3-frame dump with accelerometer files; returns the depth frames written.
@@ -40,8 +46,8 @@ class DumpTest : public ::testing::Test {
     std::vector<std::vector<std::uint16_t>> frames;
     for (int k = 0; k < 3; ++k) {
       frames.push_back(ramp(k));
-      w.add_accel(100.0 + k / 30.0, 1000u + 2000000u * k, accel_for_tilt(10));
-      w.add_depth(100.0 + k / 30.0, 1000u + 2000000u * k, frames.back());
+      w.add_accel(100.0 + k / 30.0, timestamp_of(k), accel_for_tilt(10));
+      w.add_depth(100.0 + k / 30.0, timestamp_of(k), frames.back());
     }
     w.finish();
     return frames;
@@ -77,12 +83,13 @@ TEST_F(DumpTest, WritesWhatFakenectRecordWritesAndReadsItBack) {
   for (int k = 0; k < 3; ++k) {
     SourceEvent ev = source.next(std::chrono::milliseconds(10));
     ASSERT_EQ(ev.kind, SourceEvent::Kind::frame);
-    EXPECT_EQ(ev.frame.raw, frames[k]);
+    const std::vector<std::uint16_t>& written = frames[to_size(k)];
+    EXPECT_EQ(ev.frame.raw, written);
     EXPECT_EQ(ev.frame.sequence, static_cast<std::uint64_t>(k));
-    EXPECT_EQ(ev.frame.device_timestamp, 1000u + 2000000u * k);
+    EXPECT_EQ(ev.frame.device_timestamp, timestamp_of(k));
     EXPECT_EQ(ev.frame.accel.tilt_half_degrees, 20);
     EXPECT_NEAR(ev.frame.tilt_degrees, 10, 1e-9);
-    EXPECT_EQ(ev.frame.mm[5], disparity_table()[frames[k][5]]);
+    EXPECT_EQ(ev.frame.mm[5], disparity_table()[written[5]]);
   }
   EXPECT_EQ(source.next(std::chrono::milliseconds(10)).kind, SourceEvent::Kind::finished);
 }
