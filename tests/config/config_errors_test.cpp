@@ -191,7 +191,7 @@ const Case kCharacterCases[] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Reader, CharacterErrors, ::testing::ValuesIn(kCharacterCases),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(CharacterErrors, MissingFile) {
   const fs::path dir = test::scratch_dir();
@@ -298,7 +298,7 @@ const Case kPresetCases[] = {
 };
 
 INSTANTIATE_TEST_SUITE_P(Reader, PresetErrors, ::testing::ValuesIn(kPresetCases),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 // ---- appliance files: the character above (with a preset "p") beside them ------------------
 
@@ -377,7 +377,7 @@ const Case kApplianceCases[] = {
 #undef CHARACTER
 
 INSTANTIATE_TEST_SUITE_P(Reader, ApplianceErrors, ::testing::ValuesIn(kApplianceCases),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(ApplianceErrors, CharacterProblemsNameTheCharacterFile) {
   const fs::path dir = test::scratch_dir();

@@ -7,6 +7,7 @@
 #include "firmware/config/handle_regions.hpp"
 #include "firmware/config/validate.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "tests/config/config_test_support.hpp"
 
@@ -138,7 +139,8 @@ TEST(HandleRegions, AutoPicksByRankOrByTheNearestExtremityToTheHint) {
   // The region is the ball of `radius` around the extremity: the same as a sphere there.
   Diagnostics d2;
   const auto same = resolve_handle_regions(
-      character_with({sphere("s", mesh.V.row(extrema[plus_rank]).transpose(), 0.5)}), mesh, d2);
+      character_with({sphere("s", mesh.V.row(extrema[to_size(plus_rank)]).transpose(), 0.5)}), mesh,
+      d2);
   EXPECT_EQ(regions[0], same[0]);
 }
 
