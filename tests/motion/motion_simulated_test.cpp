@@ -8,6 +8,7 @@
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
 #include "firmware/config/validate.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/blend.hpp"
 #include "firmware/deform/cache.hpp"
@@ -82,8 +83,10 @@ TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
           motion.setup.mask_scale[static_cast<std::size_t>(fo.row)].cwiseProduct(d) /
           motion.state.visitor_height;
       Eigen::RowVector3d c = Eigen::RowVector3d::Zero();
-      for (int v : regions[static_cast<std::size_t>(fo.region)])
-        c += Eigen::RowVector3d(X[3 * v], X[3 * v + 1], X[3 * v + 2]).cast<double>();
+      for (int v : regions[static_cast<std::size_t>(fo.region)]) {
+        const std::size_t at = to_size(3 * v);  // vertex v in X
+        c += Eigen::RowVector3d(X[at], X[at + 1], X[at + 2]).cast<double>();
+      }
       c /= static_cast<double>(regions[static_cast<std::size_t>(fo.region)].size());
       const Eigen::Vector3d moved = (c - rest.row(fo.region)).transpose();
       error2[f] += (moved - want).squaredNorm();
