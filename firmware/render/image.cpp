@@ -23,7 +23,7 @@ Image read_pixels(const FrameTarget& target) {
     const std::uint8_t* src = rgba.data() + (h - 1 - y) * w * 4;
     std::uint8_t* dst = image.rgb.data() + y * w * 3;
     for (std::size_t x = 0; x < w; ++x)
-      for (int c = 0; c < 3; ++c) dst[x * 3 + c] = src[x * 4 + c];
+      for (std::size_t c = 0; c < 3; ++c) dst[x * 3 + c] = src[x * 4 + c];
   }
   return image;
 }

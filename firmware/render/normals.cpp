@@ -21,12 +21,12 @@ void vertex_normals(std::span<const float> positions, std::span<const std::int32
     const float cross[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2],
                             e1[0] * e2[1] - e1[1] * e2[0]};
     for (std::size_t corner : {a, b, c})
-      for (int i = 0; i < 3; ++i) n[corner + i] += cross[i];
+      for (std::size_t i = 0; i < 3; ++i) n[corner + i] += cross[i];
   }
   for (std::size_t v = 0; v + 2 < normals.size(); v += 3) {
     const float length = std::sqrt(n[v] * n[v] + n[v + 1] * n[v + 1] + n[v + 2] * n[v + 2]);
     if (length > 0.0f) {
-      for (int i = 0; i < 3; ++i) n[v + i] /= length;
+      for (std::size_t i = 0; i < 3; ++i) n[v + i] /= length;
     } else {
       n[v] = 0.0f;
       n[v + 1] = 0.0f;

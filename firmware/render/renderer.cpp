@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <Eigen/LU>
 
+#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/render/framing.hpp"
 #include "firmware/render/gl_object.hpp"
@@ -180,8 +181,7 @@ void Renderer::State::upload_character() {
   const auto V = static_cast<std::size_t>(skin.vertex_count);
   if (gpu) {
     upload_gpu_blend();  // sets positions_width, positions_height
-    normals_offset =
-        static_cast<std::size_t>(positions_width) * positions_height * 4 * sizeof(float);
+    normals_offset = to_size(positions_width) * to_size(positions_height) * 4 * sizeof(float);
   } else {
     blended.assign(V * 6, 0.0f);
     normals_offset = V * 3 * sizeof(float);
@@ -245,11 +245,11 @@ void Renderer::State::upload_gpu_blend() {
   glBufferData(GL_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
                packed.words.data(), GL_STATIC_DRAW);
-  const auto stride = static_cast<GLsizei>(groups * 4 * sizeof(std::uint32_t));
+  const auto stride = static_cast<GLsizei>(to_size(groups) * 4 * sizeof(std::uint32_t));
   for (int g = 0; g < groups; ++g) {
     glEnableVertexAttribArray(static_cast<GLuint>(2 + g));
     glVertexAttribIPointer(static_cast<GLuint>(2 + g), 4, GL_UNSIGNED_INT, stride,
-                           reinterpret_cast<const void*>(g * 4 * sizeof(std::uint32_t)));
+                           reinterpret_cast<const void*>(to_size(g) * 4 * sizeof(std::uint32_t)));
   }
 
   normal_vao = make_vertex_array();
@@ -264,7 +264,7 @@ void Renderer::State::upload_gpu_blend() {
   glBindVertexArray(0);
 
   glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-  std::vector<std::int32_t> padded(static_cast<std::size_t>(rings_width) * rings_height * 2, 0);
+  std::vector<std::int32_t> padded(to_size(rings_width) * to_size(rings_height) * 2, 0);
   std::copy(rings.corners.begin(), rings.corners.end(), padded.begin());
   rings_texture = make_texture();
   glBindTexture(GL_TEXTURE_2D, rings_texture.get());

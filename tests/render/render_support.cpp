@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "firmware/render/png.hpp"
 
@@ -68,8 +69,7 @@ SkinnedMesh band_skin(const std::filesystem::path& off, const Eigen::Vector3f& u
   SkinnedMesh m;
   m.rest.resize(static_cast<std::size_t>(mesh.V.size()));
   for (int v = 0; v < mesh.vertex_count(); ++v)
-    for (int c = 0; c < 3; ++c)
-      m.rest[3 * static_cast<std::size_t>(v) + c] = static_cast<float>(mesh.V(v, c));
+    for (int c = 0; c < 3; ++c) m.rest[to_size(3 * v + c)] = static_cast<float>(mesh.V(v, c));
   m.faces.assign(mesh.F.data(), mesh.F.data() + mesh.F.size());
   skin_bands(m, up, bands, pad_slots);
   return m;
@@ -115,7 +115,7 @@ SkinnedMesh generated_figure(int bands) {
 std::vector<float> rest_pose(const SkinnedMesh& mesh) {
   std::vector<float> t(static_cast<std::size_t>(mesh.transforms) * 12, 0.0f);
   for (int i = 0; i < mesh.transforms; ++i)
-    for (int r = 0; r < 3; ++r) t[static_cast<std::size_t>(i) * 12 + r * 5] = 1.0f;
+    for (int r = 0; r < 3; ++r) t[to_size(i * 12 + r * 5)] = 1.0f;
   return t;
 }
 
@@ -147,7 +147,7 @@ std::vector<float> bend_pose(const SkinnedMesh& mesh, float degrees) {
     }
     const Eigen::Matrix<float, 3, 4> m = chain.matrix().topRows<3>();
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 4; ++c) out[static_cast<std::size_t>(b) * 12 + r * 4 + c] = m(r, c);
+      for (int c = 0; c < 4; ++c) out[to_size(b * 12 + r * 4 + c)] = m(r, c);
   }
   return out;
 }

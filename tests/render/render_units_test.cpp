@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <Eigen/Geometry>
 
+#include "firmware/core/index.hpp"
 #include "firmware/render/framing.hpp"
 #include "firmware/render/image_compare.hpp"
 #include "firmware/render/normals.hpp"
@@ -13,6 +14,12 @@
 
 namespace mimic::render {
 namespace {
+
+// Vertex v of a flat #V by 3 array.
+Eigen::Vector3f point(const std::vector<float>& xyz, int v) {
+  const std::size_t at = to_size(3 * v);
+  return {xyz[at], xyz[at + 1], xyz[at + 2]};
+}
 
 TEST(PackSkin, PacksIndexAndWeightFourToAnAttribute) {
   const std::vector<float> rest(2 * 3, 0.0f);
@@ -49,8 +56,10 @@ TEST(Normals, OfATetrahedronPointOutwards) {
   EXPECT_NEAR(n[0], -s, 1e-5f);
   EXPECT_NEAR(n[1], -s, 1e-5f);
   EXPECT_NEAR(n[2], -s, 1e-5f);
-  for (int v = 0; v < 4; ++v)
-    EXPECT_NEAR(std::hypot(n[3 * v], n[3 * v + 1], n[3 * v + 2]), 1.0f, 1e-5f);
+  for (int v = 0; v < 4; ++v) {
+    const Eigen::Vector3f nv = point(n, v);
+    EXPECT_NEAR(std::hypot(nv.x(), nv.y(), nv.z()), 1.0f, 1e-5f);
+  }
 }
 
 TEST(Normals, RingsListTheOtherCornersOfEachFaceInOrder) {
@@ -63,20 +72,21 @@ TEST(Normals, RingsListTheOtherCornersOfEachFaceInOrder) {
   std::vector<float> n(12);
   vertex_normals(p, f, n);
   for (int v = 0; v < 4; ++v) {
-    EXPECT_EQ(rings.first_count[2 * v + 1], 3);
+    const int first = rings.first_count[to_size(2 * v)],
+              count = rings.first_count[to_size(2 * v + 1)];
+    EXPECT_EQ(count, 3);
     Eigen::Vector3f sum = Eigen::Vector3f::Zero();
-    const Eigen::Vector3f pv(p[3 * v], p[3 * v + 1], p[3 * v + 2]);
-    for (int i = 0; i < rings.first_count[2 * v + 1]; ++i) {
-      const int e = rings.first_count[2 * v] + i;
+    const Eigen::Vector3f pv = point(p, v);
+    for (int i = 0; i < count; ++i) {
+      const std::size_t e = to_size(first + i);
       const int b = rings.corners[2 * e], c = rings.corners[2 * e + 1];
       EXPECT_NE(b, v);
       EXPECT_NE(c, v);
-      const Eigen::Vector3f pb(p[3 * b], p[3 * b + 1], p[3 * b + 2]);
-      const Eigen::Vector3f pc(p[3 * c], p[3 * c + 1], p[3 * c + 2]);
-      sum += (pb - pv).cross(pc - pv);
+      sum += (point(p, b) - pv).cross(point(p, c) - pv);
     }
     sum.normalize();
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], n[3 * v + c], 1e-5f) << v;
+    const Eigen::Vector3f nv = point(n, v);
+    for (int c = 0; c < 3; ++c) EXPECT_NEAR(sum[c], nv[c], 1e-5f) << v;
   }
 }
 

@@ -63,7 +63,7 @@ TEST_P(Golden, RestAndBentPose) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Samples, Golden, ::testing::Values(kArmadillo, kMan),
-                         [](const auto& info) { return std::string(info.param.name); });
+                         [](const auto& param_info) { return std::string(param_info.param.name); });
 
 TEST(GoldenFigure, ToleranceCatchesASmallChange) {
   // The golden tolerance must not hide a real change: a bend 8 degrees further, or the albedo
