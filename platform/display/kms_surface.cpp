@@ -16,6 +16,7 @@
 #include <xf86drm.h>
 #include <xf86drmMode.h>
 
+#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 #include "platform/display/egl_context.hpp"
 
@@ -236,10 +237,10 @@ struct KmsSurface::State {
         log::warn("display: {} is connected but has {}", name, chosen < 0 ? "no mode" : "no CRTC");
         continue;
       }
-      if (options.width > 0 &&
-          (modes[chosen].width != options.width || modes[chosen].height != options.height))
+      const ModeInfo& picked = modes[to_size(chosen)];
+      if (options.width > 0 && (picked.width != options.width || picked.height != options.height))
         log::warn("display: {} offers no {}x{} mode, using {}x{}", name, options.width,
-                  options.height, modes[chosen].width, modes[chosen].height);
+                  options.height, picked.width, picked.height);
       open_output(connector->connector_id, crtc, connector->modes[chosen], name);
       return true;
     }

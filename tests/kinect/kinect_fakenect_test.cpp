@@ -18,6 +18,7 @@
 #include "firmware/capture/record.hpp"
 #include "firmware/capture/sensor_model.hpp"
 #include "firmware/core/atomic_file.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "firmware/simulate/kinect_simulator.hpp"
 
@@ -135,9 +136,10 @@ TEST_F(FakenectTest, WrittenDumpArrivesCompleteWithItsAccelerometer) {
   for (int k = 0; k < 10; ++k) {
     std::vector<std::uint16_t> raw(capture::kDepthPixels);
     for (int i = 0; i < capture::kDepthPixels; ++i)
-      raw[i] = static_cast<std::uint16_t>((i + 13 * k) % 2048);
-    w.add_accel(1000 + k / 30.0, 2000000u * k, capture::accel_for_tilt(-12));
-    w.add_depth(1000 + k / 30.0, 2000000u * k, raw);
+      raw[to_size(i)] = static_cast<std::uint16_t>((i + 13 * k) % 2048);
+    const std::uint32_t timestamp = 2000000u * static_cast<std::uint32_t>(k);
+    w.add_accel(1000 + k / 30.0, timestamp, capture::accel_for_tilt(-12));
+    w.add_depth(1000 + k / 30.0, timestamp, raw);
   }
   w.finish();
   expect_complete_replay(tmp_ / "dump", 20s, -24);
@@ -219,7 +221,7 @@ TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
     if (e.type == 'd') b.push_back(read_file(tmp_ / "again" / e.file));
   for (std::size_t k = 0; k < a.size(); ++k) ASSERT_EQ(a[k], b[k]) << "depth file " << k;
   // The accelerometer state travels too (the recording's last a-*.dump before each frame).
-  EXPECT_EQ(copy.entries.size(), 2u * copy.depth_count());
+  EXPECT_EQ(copy.entries.size(), 2 * to_size(copy.depth_count()));
 }
 
 }  // namespace
