@@ -85,7 +85,7 @@ void run_bake(const BakeArgs& a) {
   } else {
     log::info("{}: {} vertices, {} controls, {} crossed triangles -> {} ({:.1f} MB) in {:.2f} s",
               a.mesh, report.vertices, report.transforms, report.crossed_triangles, a.output,
-              report.cache_bytes / 1e6, total_s);
+              static_cast<double>(report.cache_bytes) / 1e6, total_s);
   }
 }
 

@@ -24,6 +24,7 @@
 #include "firmware/config/handle_regions.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/core/skeleton.hpp"
 #include "firmware/deform/cache.hpp"
@@ -151,15 +152,15 @@ std::vector<TruthFrame> read_truth(const std::filesystem::path& path) {
     f.skeleton.tracked = true;
     for (int j = 0; j < kJointCount; ++j) {
       for (int c = 0; c < 3; ++c) {
-        const std::string_view field = fields[static_cast<std::size_t>(2 + 3 * j + c)];
+        const std::string_view field = fields[to_size(2 + 3 * j + c)];
         double value = 0;
         if (!parse_number(field, value) || !std::isfinite(value) || std::abs(value) > 1e5)
           throw error_at(
-              where + ": " + fmt::format("{}_{}", kJointNames[j], "xyz"[c]),
+              where + ": " + fmt::format("{}_{}", kJointNames[to_size(j)], "xyz"[c]),
               fmt::format("expected a coordinate in mm (|value| <= 100000), found '{}'", field));
         f.skeleton.position(j, c) = value;
       }
-      f.skeleton.state[static_cast<std::size_t>(j)] = JointState::Tracked;
+      f.skeleton.state[to_size(j)] = JointState::Tracked;
       f.skeleton.confidence[static_cast<std::size_t>(j)] = 1.0f;
     }
     frames.push_back(f);
