@@ -30,7 +30,8 @@ void BM_Bake(benchmark::State& state) {
     state.counters["controls"] = r.transforms;
     state.counters["crossed"] = r.crossed_triangles;
   }
-  for (const auto& [phase, s] : phases) state.counters[phase + "_s"] = s / state.iterations();
+  for (const auto& [phase, s] : phases)
+    state.counters[phase + "_s"] = s / static_cast<double>(state.iterations());
   state.counters["vertices"] = mesh.vertex_count();
   state.SetLabel(name);
 }
