@@ -29,3 +29,4 @@ if(MIMIC_BUILD_TESTS)
 endif()
 
 include(MimicInstall)
+mimic_require_warnings()
