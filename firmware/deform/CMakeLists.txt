@@ -1,18 +1,23 @@
-# The deformation module (paper §3.1, §3.4), in two libraries so that dependencies point one way:
-#   mimic_deform_base  the reduced space and its cache: eigenfields, isolines, two-level
-#                      interpolation, the cache file, X = W R (what the board needs to load and blend)
-#   mimic_deform       the solvers and the bake (which calls the solvers' precomputation); globbed so
-#                      the bake and the solver work grow side by side.
-set(base_sources blend.cpp cache.cpp eigenfields.cpp isolines.cpp reduced_space.cpp split_ldlt.cpp)
-mimic_add_library(mimic_deform_base
-  SOURCES ${base_sources}
-  DEPS mimic_geometry mimic_core Eigen3::Eigen Spectra::Spectra PkgConfig::XXHASH fmt::fmt Threads::Threads)
+# The deformation module (paper §3.1, §3.4), in three libraries by who runs them:
+#   mimic_deform_runtime  what the board links: the cache loader, the solver's frame and its
+#                         handle precomputation, X = W R
+#   mimic_deform_bake     the host's bake: eigenfields, isolines, the reduced space, the solvers'
+#                         sections, the cache writer
+#   mimic_deform_quality  the yardsticks (benchmarks, `mimic bench`, tests): the converged full
+#                         ARAP reference, quality measures, scripted handles and poses
+mimic_add_library(mimic_deform_runtime
+  SOURCES cache.cpp blend.cpp dense_product.cpp solver.cpp
+  DEPS mimic_geometry mimic_core Eigen3::Eigen PkgConfig::XXHASH fmt::fmt Threads::Threads)
 # X = W R runs every frame over every vertex: let the compiler vectorize it fully.
 set_source_files_properties(blend.cpp PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
 
-file(GLOB deform_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-list(TRANSFORM base_sources PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/)
-list(REMOVE_ITEM deform_sources ${base_sources})
-mimic_add_library(mimic_deform
-  SOURCES ${deform_sources}
-  DEPS mimic_deform_base mimic_geometry mimic_core Eigen3::Eigen PkgConfig::XXHASH fmt::fmt)
+mimic_add_library(mimic_deform_bake
+  SOURCES bake.cpp cache_writer.cpp eigenfields.cpp split_ldlt.cpp isolines.cpp reduced_space.cpp
+          geodesic.cpp arap_spokes.cpp solver_data.cpp
+  DEPS mimic_deform_runtime mimic_geometry mimic_core Eigen3::Eigen Spectra::Spectra
+       PkgConfig::XXHASH fmt::fmt Threads::Threads)
+
+mimic_add_library(mimic_deform_quality
+  SOURCES quality.cpp arap_reference.cpp handles.cpp solver_quality.cpp
+  DEPS mimic_deform_bake mimic_deform_runtime mimic_geometry mimic_core Eigen3::Eigen
+       PkgConfig::XXHASH fmt::fmt Threads::Threads)

@@ -6,14 +6,10 @@
 #include <thread>
 
 #include "firmware/core/atomic_file.hpp"
+#include "firmware/deform/cache_writer.hpp"
+#include "firmware/deform/solver_data.hpp"
 #include "firmware/geometry/laplacian.hpp"
 #include "firmware/geometry/mesh_check.hpp"
-
-// The solvers add their precomputed matrices to the cache (solver_data.hpp, the solver work).
-#if __has_include("firmware/deform/solver_data.hpp")
-#include "firmware/deform/solver_data.hpp"
-#define MIMIC_HAVE_SOLVER_DATA 1
-#endif
 
 namespace mimic::deform {
 namespace {
@@ -108,7 +104,6 @@ BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& option
   }
   symbolic_worker.join();
   if (symbolic_failure) std::rethrow_exception(symbolic_failure);
-#ifdef MIMIC_HAVE_SOLVER_DATA
   // The arap solver's rotation clusters need only the mesh: they run beside the eigensolve.
   Eigen::VectorXi clusters;
   std::exception_ptr cluster_failure;
@@ -128,15 +123,10 @@ BakeReport bake(const geometry::TriMesh& mesh, const ReducedSpaceOptions& option
   }
   cluster_worker.join();
   if (cluster_failure) std::rethrow_exception(cluster_failure);
-#else
-  const ReducedSpace space = space_from(mesh, L, M, options, clock, symbolic.get());
-#endif
   clock.start("sections");
   CacheWriter writer = standard_sections(mesh, space);
-#ifdef MIMIC_HAVE_SOLVER_DATA
   clock.start("solver");
   add_solver_sections(mesh, space, L, clusters, writer);
-#endif
   clock.start("write");
   CacheInfo info;
   info.source_hash = source_hash;

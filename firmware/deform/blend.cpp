@@ -1,5 +1,6 @@
 #include "firmware/deform/blend.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -67,6 +68,19 @@ void blend_kernel(int vertex_count, int slots, const float* __restrict rest,
 }
 
 }  // namespace
+
+std::vector<float> identity_transforms(int transform_count) {
+  std::vector<float> T(static_cast<std::size_t>(std::max(transform_count, 0)) * kTransformFloats);
+  set_identity(T);
+  return T;
+}
+
+void set_identity(std::span<float> transforms) {
+  for (std::size_t i = 0; i < transforms.size(); ++i) {
+    const std::size_t k = i % kTransformFloats;  // row k / 4, column k % 4
+    transforms[i] = (k == 0 || k == 5 || k == 10) ? 1.0f : 0.0f;
+  }
+}
 
 void blend_vertices(const BlendSkin& skin, std::span<const float> transforms,
                     std::span<float> out) {

@@ -10,6 +10,7 @@
 // pose comes back exactly (the weights of a vertex sum to 1).
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace mimic::deform {
 
@@ -26,6 +27,11 @@ struct BlendSkin {
   std::span<const std::uint16_t> index;  // #V by K transform indices (< T)
   std::span<const float> weight;         // #V by K blend weights, each row sums to 1
 };
+
+// Identity transforms, the rest pose: T by 12 floats (row-major 3x4 [I | 0] each).
+std::vector<float> identity_transforms(int transform_count);
+// The same in place, allocating nothing: every 12 floats of `transforms` become [I | 0].
+void set_identity(std::span<float> transforms);
 
 // X = W R on the CPU for every vertex: out is #V by 3. Vectorized; the fallback when the GPU blend
 // is not available, and the reference the GPU path is tested against.

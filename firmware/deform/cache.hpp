@@ -8,7 +8,8 @@
 //   SectionEntry[count]       name, element type, rows, cols, offset, byte size, checksum (XXH3)
 //   sections ...              each at a multiple of 64 bytes
 // The loader checks every field against the file size before it touches a section, verifies every
-// checksum, and throws mimic::Error naming the file and the problem otherwise.
+// checksum, and throws mimic::Error naming the file and the problem otherwise. This file is the
+// runtime's side (what the board links); the bake writes caches with cache_writer.hpp.
 //
 // Standard sections written by the bake (names are stable; solvers add their own):
 //   mesh.V          f32  #V by 3 rest positions        mesh.F         i32  #F by 3
@@ -28,7 +29,6 @@
 #include <vector>
 
 #include "firmware/deform/blend.hpp"
-#include "firmware/deform/reduced_space.hpp"
 #include "firmware/geometry/mesh.hpp"
 
 namespace mimic::deform {
@@ -60,40 +60,6 @@ struct CacheInfo {
 std::uint64_t source_hash(std::span<const std::byte> mesh_file_bytes, const BakeParams& params);
 // The same, reading the mesh file (throws mimic::Error naming it when it cannot be read).
 std::uint64_t source_hash(const std::filesystem::path& mesh_file, const BakeParams& params);
-
-// Builds a cache file from named typed arrays (row-major rows by cols each).
-class CacheWriter {
- public:
-  void add(std::string name, std::span<const float> data, std::int64_t rows, std::int64_t cols);
-  void add(std::string name, std::span<const double> data, std::int64_t rows, std::int64_t cols);
-  void add(std::string name, std::span<const std::int32_t> data, std::int64_t rows,
-           std::int64_t cols);
-  void add(std::string name, std::span<const std::uint16_t> data, std::int64_t rows,
-           std::int64_t cols);
-  void add(std::string name, std::span<const std::uint8_t> data, std::int64_t rows,
-           std::int64_t cols);
-  bool has(std::string_view name) const;
-
-  // The whole file in memory (what write() writes), for tests and fuzzing.
-  std::vector<std::byte> serialize(const CacheInfo& info) const;
-  // Writes with write_file_atomic: a reader never sees a torn file.
-  void write(const std::filesystem::path& path, const CacheInfo& info) const;
-
- private:
-  struct Pending {
-    std::string name;
-    ElementType type;
-    std::int64_t rows;
-    std::int64_t cols;
-    std::vector<std::byte> bytes;
-  };
-  void add_bytes(std::string name, ElementType type, const void* data, std::size_t bytes,
-                 std::int64_t rows, std::int64_t cols);
-  std::vector<Pending> sections_;
-};
-
-// The standard sections (listed at the top of this file) of a baked reduced space.
-CacheWriter standard_sections(const geometry::TriMesh& mesh, const ReducedSpace& space);
 
 struct CacheOpenOptions {
   // When given, the cache is refused as stale unless its source hash matches this mesh file.
@@ -160,5 +126,9 @@ class CharacterCache {
   void bind_standard_sections();
   std::unique_ptr<State> state_;
 };
+
+// The cache's rest mesh in double precision (V #V by 3, F #F by 3): the vertex indices the skin,
+// the solver's handles and the handle regions refer to.
+geometry::TriMesh cache_mesh(const CharacterCache& cache);
 
 }  // namespace mimic::deform

@@ -19,14 +19,6 @@ namespace mimic::deform {
 
 using Targets = Eigen::Matrix<double, Eigen::Dynamic, 3>;
 
-// `count` geodesic farthest-point samples (vertex indices; edge-graph Dijkstra), the first the
-// vertex farthest (straight-line) from the centroid: an extremity. Deterministic.
-std::vector<int> farthest_point_samples(const geometry::TriMesh& mesh, int count);
-
-// The geodesic Voronoi regions of `seeds` on the edge graph: region  #V, index into seeds
-// (-1 for vertices in components without a seed).
-Eigen::VectorXi geodesic_voronoi(const geometry::TriMesh& mesh, const std::vector<int>& seeds);
-
 // `count` handles at the mesh's extremities: the farthest-point samples, each handle the vertices
 // within `radius` (relative to the bbox diagonal) geodesically of its sample. Deterministic.
 std::vector<Handle> extremity_handles(const geometry::TriMesh& mesh, int count,

@@ -13,44 +13,6 @@ namespace mimic::deform {
 using geometry::TriMesh;
 using geometry::Vertices;
 
-ArapSpokes arap_spokes(const TriMesh& rest) {
-  return arap_spokes(geometry::cotangent_matrix(rest));
-}
-
-ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& L) {
-  const auto nv = static_cast<int>(L.rows());
-  double positive_sum = 0.0;
-  long positive_count = 0;
-  for (int j = 0; j < L.outerSize(); ++j) {
-    for (geometry::SparseMatrix::InnerIterator it(L, j); it; ++it) {
-      if (it.row() != j && it.value() > 0.0) {
-        positive_sum += it.value();
-        ++positive_count;
-      }
-    }
-  }
-  const double floor = positive_count > 0 ? 1e-6 * positive_sum / positive_count : 1e-6;
-  ArapSpokes s;
-  s.offset.resize(nv + 1);
-  std::vector<int> nb;
-  std::vector<double> w;
-  nb.reserve(L.nonZeros());
-  w.reserve(L.nonZeros());
-  // L is symmetric: column j lists the neighbours of j.
-  for (int j = 0; j < L.outerSize(); ++j) {
-    s.offset(j) = static_cast<int>(nb.size());
-    for (geometry::SparseMatrix::InnerIterator it(L, j); it; ++it) {
-      if (it.row() == j) continue;
-      nb.push_back(static_cast<int>(it.row()));
-      w.push_back(std::max(it.value(), floor));
-    }
-  }
-  s.offset(nv) = static_cast<int>(nb.size());
-  s.neighbor = Eigen::Map<Eigen::VectorXi>(nb.data(), static_cast<Eigen::Index>(nb.size()));
-  s.weight = Eigen::Map<Eigen::VectorXd>(w.data(), static_cast<Eigen::Index>(w.size()));
-  return s;
-}
-
 Eigen::Matrix3d one_ring_covariance(const TriMesh& rest, const ArapSpokes& s, const Vertices& X,
                                     int i) {
   Eigen::Matrix3d a = Eigen::Matrix3d::Zero();

@@ -11,24 +11,11 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include "firmware/deform/arap_spokes.hpp"
 #include "firmware/deform/solver.hpp"
 #include "firmware/geometry/mesh.hpp"
 
 namespace mimic::deform {
-
-// The one-ring "spokes" of every vertex with clamped cotangent weights, in CSR form:
-// the neighbours of vertex i are neighbor[offset[i] .. offset[i+1]) with weight[...] > 0.
-// Raw cotangent weights are negative on obtuse pairs (9 % of armadillo's edges); with them the
-// ARAP energy can go negative, so they are clamped to a small positive floor (1e-6 times the mean
-// positive weight), which also keeps the graph connected for the reference solve.
-struct ArapSpokes {
-  Eigen::VectorXi offset;    // #V + 1
-  Eigen::VectorXi neighbor;  // 2 #E (each undirected edge once from each end)
-  Eigen::VectorXd weight;    // 2 #E, weight of the undirected edge
-};
-ArapSpokes arap_spokes(const geometry::TriMesh& rest);
-// The same from the rest mesh's cotangent matrix (geometry::cotangent_matrix), when it is at hand.
-ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& cotangent);
 
 // The one-ring covariance of vertex i: sum_j w_ij (x'_i - x'_j) (x_i - x_j)^T, whose polar
 // rotation is vertex i's best-fit rotation (the ARAP local step).

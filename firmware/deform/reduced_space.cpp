@@ -194,11 +194,4 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> blend_matrix(const geometry::TriMes
   return W;
 }
 
-std::vector<float> identity_transforms(int transform_count) {
-  std::vector<float> T(static_cast<std::size_t>(transform_count) * kTransformFloats, 0.0f);
-  for (int t = 0; t < transform_count; ++t)
-    for (int r = 0; r < 3; ++r) T[t * kTransformFloats + r * 4 + r] = 1.0f;
-  return T;
-}
-
 }  // namespace mimic::deform

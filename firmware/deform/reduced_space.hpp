@@ -102,7 +102,4 @@ ReducedSpace reduced_space_from_fields(const geometry::TriMesh& mesh,
 Eigen::SparseMatrix<double, Eigen::RowMajor> blend_matrix(const geometry::TriMesh& mesh,
                                                           const ReducedSpace& space);
 
-// Identity transforms: T by 12 floats in the BlendSkin layout (row-major 3x4 [I | 0]).
-std::vector<float> identity_transforms(int transform_count);
-
 }  // namespace mimic::deform

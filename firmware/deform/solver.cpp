@@ -20,14 +20,14 @@
 #include "firmware/core/error.hpp"
 #include "firmware/deform/cache.hpp"
 #include "firmware/deform/dense_product.hpp"
-#include "firmware/deform/solver_data.hpp"
 #include "firmware/deform/solver_rotation.hpp"
 
 namespace mimic::deform {
 
 namespace {
 
-using ConstRowMap = Eigen::Map<const RowMatrixXd>;
+using ConstRowMap =
+    Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>;
 
 class ReducedSolver final : public Solver {
  public:
@@ -194,6 +194,10 @@ class ReducedSolver final : public Solver {
 };
 
 }  // namespace
+
+std::string solver_section(std::string_view solver, std::string_view part) {
+  return "solver." + std::string(solver) + "." + std::string(part);
+}
 
 int default_iterations(std::string_view solver) {
   return solver == "arap" ? 16 : 8;

@@ -4,6 +4,7 @@
 // turns handle targets into the T control transforms of the BlendSkin (X = W R).
 #include <memory>
 #include <span>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -43,6 +44,9 @@ class Solver {
   // Back to the rest pose (identity transforms as the warm start).
   virtual void reset() = 0;
 };
+
+// The cache section "solver.<solver>.<part>" (part A0, K or G; solver_data.hpp writes them).
+std::string solver_section(std::string_view solver, std::string_view part);
 
 // name: "paper" (Eq. 8-9 as written) or "arap" (ARAP energy in the same reduced space).
 std::unique_ptr<Solver> make_solver(std::string_view name, const CharacterCache& cache,

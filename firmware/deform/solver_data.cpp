@@ -19,8 +19,8 @@
 #include <Eigen/SparseCore>
 
 #include "firmware/core/error.hpp"
-#include "firmware/deform/handles.hpp"
-#include "firmware/deform/quality.hpp"
+#include "firmware/deform/arap_spokes.hpp"
+#include "firmware/deform/geodesic.hpp"
 #include "firmware/geometry/laplacian.hpp"
 
 namespace mimic::deform {
@@ -424,10 +424,6 @@ SolverData arap_solver_data(const TriMesh& mesh, const ReducedSpace& space,
   data.K = data.G * (0.5 * scale);
   return data;
 }
-std::string solver_section(std::string_view solver, std::string_view part) {
-  return "solver." + std::string(solver) + "." + std::string(part);
-}
-
 namespace {
 
 void add_data(CacheWriter& writer, std::string_view name, const SolverData& d) {

@@ -25,8 +25,9 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
-#include "firmware/deform/cache.hpp"
+#include "firmware/deform/cache_writer.hpp"
 #include "firmware/deform/reduced_space.hpp"
+#include "firmware/deform/solver.hpp"
 #include "firmware/geometry/mesh.hpp"
 
 namespace mimic::deform {
@@ -71,8 +72,5 @@ void add_solver_sections(const geometry::TriMesh& mesh, const ReducedSpace& spac
 void add_solver_sections(const geometry::TriMesh& mesh, const ReducedSpace& space,
                          const Eigen::SparseMatrix<double>& cotangent,
                          const Eigen::VectorXi& clusters, CacheWriter& writer);
-
-// Section name "solver.<solver>.<part>".
-std::string solver_section(std::string_view solver, std::string_view part);
 
 }  // namespace mimic::deform

@@ -21,15 +21,6 @@ double ms_since(Clock::time_point start) {
 
 }  // namespace
 
-TriMesh cache_mesh(const CharacterCache& cache) {
-  TriMesh mesh;
-  mesh.V = Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-               cache.rest().data(), cache.vertex_count(), 3)
-               .cast<double>();
-  mesh.F = Eigen::Map<const geometry::Faces>(cache.faces().data(), cache.face_count(), 3);
-  return mesh;
-}
-
 ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, std::string_view solver,
                          std::span<const Handle> handles, const ScriptedRunOptions& options) {
   if (options.quality && options.reference_dir.empty())

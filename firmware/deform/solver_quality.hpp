@@ -15,9 +15,6 @@
 
 namespace mimic::deform {
 
-// The cache's rest mesh in double precision (V #V by 3, F #F by 3).
-geometry::TriMesh cache_mesh(const CharacterCache& cache);
-
 struct PoseQuality {
   std::string pose;
   double arap_energy_ratio = 0.0;  // ours / converged full ARAP (both against the rest pose)

@@ -1,23 +1,24 @@
-# Google Benchmark suites: each <name>_benchmark.cpp becomes bench_<name>, linked with every
-# module library that exists, with one main() (bench_main.cpp). Run them from a Release build
-# (figures state machine and build).
+# Google Benchmark suites, bench_<name> from <name>_benchmark.cpp, each with the libraries it
+# uses and one main() (bench_main.cpp). Run them from a Release build (figures state machine and
+# build).
 if(NOT MIMIC_BUILD_BENCHMARKS)
   return()
 endif()
-file(GLOB benchmark_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_benchmark.cpp)
-foreach(src IN LISTS benchmark_sources)
-  get_filename_component(stem ${src} NAME_WE)
-  string(REGEX REPLACE "_benchmark$" "" name ${stem})
-  add_executable(bench_${name} ${src} ${CMAKE_CURRENT_SOURCE_DIR}/bench_main.cpp)
+
+# mimic_add_benchmark(NAME DEPS targets...)
+function(mimic_add_benchmark name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  add_executable(bench_${name} ${name}_benchmark.cpp bench_main.cpp)
   target_include_directories(bench_${name} PRIVATE ${PROJECT_SOURCE_DIR})
-  target_link_libraries(bench_${name} PRIVATE benchmark::benchmark mimic_warnings)
-  foreach(lib mimic_core mimic_geometry mimic_import mimic_deform_base mimic_deform mimic_render mimic_display)
-    if(TARGET ${lib})
-      target_link_libraries(bench_${name} PRIVATE ${lib})
-    endif()
-  endforeach()
+  target_link_libraries(bench_${name} PRIVATE ${ARG_DEPS} mimic_core benchmark::benchmark
+                                              mimic_warnings)
   target_compile_definitions(bench_${name} PRIVATE MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}")
-endforeach()
-if(TARGET bench_motion)
-  target_link_libraries(bench_motion PRIVATE mimic_motion mimic_config)
-endif()
+endfunction()
+
+mimic_add_benchmark(bake DEPS mimic_deform_bake mimic_geometry)
+mimic_add_benchmark(blend DEPS mimic_deform_bake mimic_deform_runtime mimic_geometry)
+mimic_add_benchmark(motion DEPS mimic_motion mimic_config)
+mimic_add_benchmark(render DEPS mimic_deform_bake mimic_render mimic_display mimic_geometry)
+mimic_add_benchmark(simulate DEPS mimic_simulate mimic_capture mimic_geometry)
+mimic_add_benchmark(solver DEPS mimic_deform_quality mimic_deform_bake mimic_deform_runtime
+                                mimic_geometry)

@@ -11,6 +11,7 @@
 
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/cache.hpp"
+#include "firmware/deform/geodesic.hpp"
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/quality.hpp"
 #include "firmware/deform/solver.hpp"

@@ -1,4 +1,5 @@
 #include "firmware/deform/cache.hpp"
+#include "firmware/deform/cache_writer.hpp"
 
 #include <unistd.h>
 

@@ -6,13 +6,13 @@ mimic_add_test(test_motion
 
 mimic_add_test(test_motion_end_to_end
   SOURCES motion_end_to_end_test.cpp
-  DEPS mimic_motion mimic_config mimic_deform)
+  DEPS mimic_motion mimic_config mimic_deform_bake mimic_deform_runtime)
 
 # From a simulated recording (the Kinect simulator's truth joints of a CMU clip) to the shipped
 # armadillo: needs assimp-testmodels and the samples; skips without them.
 if(TARGET mimic_simulate)
   mimic_add_test(test_motion_simulated
     SOURCES motion_simulated_test.cpp
-    DEPS mimic_motion mimic_config mimic_deform mimic_simulate
+    DEPS mimic_motion mimic_config mimic_deform_bake mimic_deform_runtime mimic_simulate
     LABELS slow)
 endif()

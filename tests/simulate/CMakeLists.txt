@@ -9,7 +9,3 @@ mimic_add_test(test_simulate_realism
   SOURCES realism_test.cpp
   DEPS mimic_simulate mimic_capture mimic_geometry mimic_core
   LABELS slow)
-# tests/benchmarks makes bench_simulate from simulate_benchmark.cpp; it needs the simulator.
-if(TARGET bench_simulate)
-  target_link_libraries(bench_simulate PRIVATE mimic_simulate mimic_capture mimic_geometry)
-endif()

@@ -9,9 +9,9 @@ target_compile_definitions(mimic_solve_test_meshes PRIVATE MIMIC_SAMPLES_DIR="${
 mimic_add_test(test_solve
   SOURCES quality_test.cpp arap_reference_test.cpp solver_data_test.cpp solver_test.cpp
           dense_product_test.cpp
-  DEPS mimic_deform mimic_solve_test_meshes)
+  DEPS mimic_deform_quality mimic_deform_bake mimic_deform_runtime mimic_solve_test_meshes)
 
 mimic_add_test(test_solve_quality
   SOURCES solver_quality_test.cpp
-  DEPS mimic_deform mimic_solve_test_meshes
+  DEPS mimic_deform_quality mimic_deform_bake mimic_deform_runtime mimic_solve_test_meshes
   LABELS slow TIMEOUT 3600)

@@ -8,6 +8,7 @@
 #include <Eigen/SparseCore>
 
 #include "firmware/deform/bake.hpp"
+#include "firmware/deform/geodesic.hpp"
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/quality.hpp"
 #include "firmware/deform/solver_data.hpp"
