@@ -663,8 +663,8 @@ Appliance read_appliance(const fs::path& file, const LoadOptions& options, Diagn
       {"solver", "solver_iterations", "display", "kinect", "logging", "buttons", "character"},
       "the appliance file");
   if (auto v = r.string(*root, "solver", false, "the appliance file")) {
-    if (*v == "paper" || *v == "arap")
-      a.solver = *v;
+    if (const std::optional<deform::SolverKind> kind = deform::parse_solver_kind(*v))
+      a.solver = *kind;
     else
       r.error(r.at(*root->get("solver")),
               fmt::format("'solver' is \"{}\" (expected \"paper\" or \"arap\")", *v));

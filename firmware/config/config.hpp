@@ -27,6 +27,7 @@
 #include <Eigen/Core>
 
 #include "firmware/core/skeleton.hpp"
+#include "firmware/deform/solver_kind.hpp"
 
 namespace mimic::config {
 
@@ -211,8 +212,8 @@ struct Appliance {
   Kinect kinect;
   Logging logging;
   Buttons buttons;
-  std::vector<ApplianceCharacter> characters;  // in button order
-  std::string solver = "arap";                 // deform::make_solver's name
+  std::vector<ApplianceCharacter> characters;          // in button order
+  deform::SolverKind solver = deform::kDefaultSolver;  // "solver": which sections it runs on
   int solver_iterations = 0;  // 0: the solver's default (deform::default_iterations)
 };
 

@@ -17,8 +17,6 @@
 
 namespace mimic::deform {
 
-using Targets = Eigen::Matrix<double, Eigen::Dynamic, 3>;
-
 // `count` handles at the mesh's extremities: the farthest-point samples, each handle the vertices
 // within `radius` (relative to the bbox diagonal) geodesically of its sample. Deterministic.
 std::vector<Handle> extremity_handles(const geometry::TriMesh& mesh, int count,

@@ -21,7 +21,7 @@ double ms_since(Clock::time_point start) {
 
 }  // namespace
 
-ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, std::string_view solver,
+ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, SolverKind solver,
                          std::span<const Handle> handles, const ScriptedRunOptions& options) {
   if (options.quality && options.reference_dir.empty())
     throw error_at("run_scripted", "no reference directory");
@@ -31,10 +31,11 @@ ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, std::
   const ArapSpokes spokes = arap_spokes(mesh);
 
   ScriptedRun run;
-  std::unique_ptr<Solver> s = make_solver(solver, cache, options.solver);
+  const SolverSections sections = solver_sections(cache, solver, options.solver);
   auto start = Clock::now();
-  s->set_handles(handles);
-  run.set_handles_ms = ms_since(start);
+  const HandleSystem system = precompute_handles(sections, handles);
+  run.precompute_handles_ms = ms_since(start);
+  SolveState state = make_solve_state(system);
 
   const BlendSkin skin = cache.skin();
   std::vector<float> transforms(static_cast<std::size_t>(skin.transform_count) * kTransformFloats);
@@ -43,7 +44,7 @@ ScriptedRun run_scripted(const CharacterCache& cache, const TriMesh& mesh, std::
     int pose = -1;
     const Targets targets = scripted_targets(rest_targets, poses, f, options.frames, &pose);
     start = Clock::now();
-    s->solve(targets, transforms);
+    solve(system, state, targets, transforms);
     run.solve_ms.push_back(ms_since(start));
     start = Clock::now();
     blend_vertices(skin, transforms, X);

@@ -5,7 +5,6 @@
 #include <filesystem>
 #include <span>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include "firmware/deform/cache.hpp"
@@ -35,14 +34,14 @@ struct ScriptedRunOptions {
 };
 
 struct ScriptedRun {
-  double set_handles_ms = 0.0;
+  double precompute_handles_ms = 0.0;
   std::vector<double> solve_ms;        // per frame, all iterations, without X = W R
   std::vector<double> reconstruct_ms;  // per frame, X = W R on the CPU
   std::vector<PoseQuality> poses;      // one per key pose
 };
 
 ScriptedRun run_scripted(const CharacterCache& cache, const geometry::TriMesh& mesh,
-                         std::string_view solver, std::span<const Handle> handles,
+                         SolverKind solver, std::span<const Handle> handles,
                          const ScriptedRunOptions& options);
 
 // The worst (largest) value of each figure over the poses (pose = "worst").

@@ -19,13 +19,14 @@
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/solver.hpp"
 #include "firmware/deform/solver_quality.hpp"
+#include "firmware/tools/support_solver.hpp"
 
 namespace mimic::tools {
 namespace {
 
 struct DeformBenchArgs {
   std::string cache;
-  std::string solver = "arap";
+  deform::SolverKind solver = deform::kDefaultSolver;
   int handles = 6;
   int frames = 120;
   int iterations = deform::SolverOptions{}.iterations;
@@ -50,7 +51,7 @@ void run_deform_bench(const DeformBenchArgs& a) {
   solver_options.iterations =
       a.iterations > 0 ? a.iterations : deform::default_iterations(a.solver);
   solver_options.handle_weight = a.handle_weight;
-  (void)deform::make_solver(a.solver, cache, solver_options);  // what a kiosk does at load
+  (void)deform::solver_sections(cache, a.solver, solver_options);  // what a kiosk does at load
   const double load_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
 
@@ -81,23 +82,25 @@ void run_deform_bench(const DeformBenchArgs& a) {
     std::printf(
         "{\"solver\": \"%s\", \"vertices\": %d, \"triangles\": %d, \"transforms\": %d, "
         "\"crossed_triangles\": %d, \"handles\": %d, \"frames\": %d, \"iterations\": %d, "
-        "\"load_ms\": %.3f, \"set_handles_ms\": %.3f, \"solve_ms_median\": %.4f, "
+        "\"load_ms\": %.3f, \"precompute_handles_ms\": %.3f, \"solve_ms_median\": %.4f, "
         "\"solve_ms_p99\": %.4f, \"reconstruct_ms_median\": %.4f, \"arap_energy_ratio\": %s, "
         "\"handle_residual\": %s, \"rms_to_arap\": %s, \"folded_fraction\": %s, "
         "\"poses\": [%s]}\n",
-        a.solver.c_str(), cache.vertex_count(), cache.face_count(), cache.transform_count(),
-        cache.crossed_count(), a.handles, a.frames, solver_options.iterations, load_ms,
-        run.set_handles_ms, percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
+        std::string(deform::solver_name(a.solver)).c_str(), cache.vertex_count(),
+        cache.face_count(), cache.transform_count(), cache.crossed_count(), a.handles, a.frames,
+        solver_options.iterations, load_ms, run.precompute_handles_ms,
+        percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
         percentile(run.reconstruct_ms, 0.5), figure(worst.arap_energy_ratio, 4).c_str(),
         figure(worst.handle_residual, 6).c_str(), figure(worst.rms_to_arap, 6).c_str(),
         figure(worst.folded_fraction, 6).c_str(), poses.c_str());
     return;
   }
   std::printf("%s: solver %s, %d vertices, %d triangles, %d transforms, %d crossed triangles\n",
-              a.cache.c_str(), a.solver.c_str(), cache.vertex_count(), cache.face_count(),
-              cache.transform_count(), cache.crossed_count());
-  std::printf("load %.2f ms, set_handles (%d handles) %.2f ms\n", load_ms, a.handles,
-              run.set_handles_ms);
+              a.cache.c_str(), std::string(deform::solver_name(a.solver)).c_str(),
+              cache.vertex_count(), cache.face_count(), cache.transform_count(),
+              cache.crossed_count());
+  std::printf("load %.2f ms, precompute_handles (%d handles) %.2f ms\n", load_ms, a.handles,
+              run.precompute_handles_ms);
   std::printf("solve (%d iterations) median %.4f ms, p99 %.4f ms; X = W R median %.4f ms\n",
               solver_options.iterations, percentile(run.solve_ms, 0.5),
               percentile(run.solve_ms, 0.99), percentile(run.reconstruct_ms, 0.5));
@@ -116,8 +119,8 @@ void register_bench_deform(CLI::App& bench) {
   auto args = std::make_shared<DeformBenchArgs>();
   CLI::App* cmd = bench.add_subcommand("deform", "Reduced solvers on the scripted poses");
   cmd->add_option("cache", args->cache, "Character cache from `mimic bake`")->required();
-  cmd->add_option("--solver", args->solver, "paper or arap")
-      ->check(CLI::IsMember({"paper", "arap"}));
+  cmd->add_option("--solver", args->solver, "paper or arap (default)")
+      ->transform(CLI::CheckedTransformer(solver_kind_names()));
   cmd->add_option("--handles", args->handles, "Number of automatic handles")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--frames", args->frames, "Frames along the scripted path");

@@ -34,6 +34,7 @@
 #include "firmware/render/image.hpp"
 #include "firmware/render/png.hpp"
 #include "firmware/render/renderer.hpp"
+#include "firmware/tools/support_solver.hpp"
 #include "platform/display/offscreen_surface.hpp"
 
 namespace mimic::tools {
@@ -48,7 +49,7 @@ struct RenderArgs {
   std::string truth;
   std::string size = "1280x720";
   std::string output;
-  std::string solver = "arap";
+  deform::SolverKind solver = deform::kDefaultSolver;
   int iterations = deform::SolverOptions{}.iterations;
   bool cpu = false;
   int samples = 4;
@@ -224,7 +225,8 @@ std::filesystem::path output_file(const Output& output, const std::string& name)
 // The motion path of mimicd for one character and preset: filter -> mapping -> solver.
 struct Animation {
   motion::Motion motion;
-  std::unique_ptr<deform::Solver> solver;
+  deform::HandleSystem system;
+  deform::SolveState state;
 };
 
 Animation make_animation(const config::Character& character, const config::Preset& preset,
@@ -242,8 +244,9 @@ Animation make_animation(const config::Character& character, const config::Prese
     handles.push_back(deform::Handle{regions[static_cast<std::size_t>(h)]});
   deform::SolverOptions options;
   options.iterations = a.iterations;
-  animation.solver = deform::make_solver(a.solver, cache, options);
-  animation.solver->set_handles(handles);
+  animation.system =
+      deform::precompute_handles(deform::solver_sections(cache, a.solver, options), handles);
+  animation.state = deform::make_solve_state(animation.system);
   return animation;
 }
 
@@ -294,7 +297,8 @@ void run_render(const RenderArgs& a) {
   Animation animation = make_animation(*loaded.config, *preset, loaded.cache, a);
   for (const TruthFrame& f : truth) {
     const double time = static_cast<double>(f.skeleton.timestamp_us) * 1e-6;
-    animation.solver->solve(motion::motion_step(animation.motion, f.skeleton, time), transforms);
+    deform::solve(animation.system, animation.state,
+                  motion::motion_step(animation.motion, f.skeleton, time), transforms);
     renderer.render(transforms);
     render::write_png(output_file(output, fmt::format("frame_{:05d}", f.frame)),
                       render::read_pixels(renderer.last_target()));
@@ -323,7 +327,7 @@ void register_render(CLI::App& app) {
       ->required();
   cmd->add_option("--solver", args->solver,
                   "Reduced solver: arap (default; beats paper on every measured pose) or paper")
-      ->check(CLI::IsMember({"paper", "arap"}));
+      ->transform(CLI::CheckedTransformer(solver_kind_names()));
   cmd->add_option("--iterations", args->iterations,
                   "Solver iterations a frame (default: the solver's, paper 8, arap 16)")
       ->check(CLI::Range(1, 100));

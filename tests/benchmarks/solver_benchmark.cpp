@@ -25,7 +25,7 @@ namespace fs = std::filesystem;
 using namespace mimic;
 
 const char* kMeshes[] = {"armadillo", "armadillo-fine"};
-const char* kSolvers[] = {"paper", "arap"};
+const deform::SolverKind kSolvers[] = {deform::SolverKind::paper, deform::SolverKind::arap};
 
 struct Baked {
   geometry::TriMesh mesh;
@@ -97,14 +97,15 @@ BENCHMARK(BM_RotationClusters)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 // One frame: all iterations of the solve towards targets on the scripted path (no X = W R).
 // Args: solver, mesh, handles.
 void BM_Solve(benchmark::State& state) {
-  const char* solver = kSolvers[state.range(0)];
+  const deform::SolverKind solver = kSolvers[state.range(0)];
   const deform::CharacterCache& cache = loaded(static_cast<int>(state.range(1)));
   const geometry::TriMesh mesh = deform::cache_mesh(cache);
   const auto handles = deform::extremity_handles(mesh, static_cast<int>(state.range(2)));
   const auto poses = deform::scripted_poses(mesh, handles);
   const deform::Targets rest = deform::handle_centroids(mesh.V, handles);
-  const auto s = deform::make_solver(solver, cache);
-  s->set_handles(handles);
+  const deform::HandleSystem system =
+      deform::precompute_handles(deform::solver_sections(cache, solver), handles);
+  deform::SolveState s = deform::make_solve_state(system);
   std::vector<float> T(static_cast<std::size_t>(cache.transform_count()) *
                        deform::kTransformFloats);
   constexpr int kFrames = 64;
@@ -113,23 +114,26 @@ void BM_Solve(benchmark::State& state) {
     path.push_back(deform::scripted_targets(rest, poses, f, kFrames));
   int f = 0;
   for (auto _ : state) {
-    s->solve(path[static_cast<std::size_t>(f)], T);
+    deform::solve(system, s, path[static_cast<std::size_t>(f)], T);
     f = (f + 1) % kFrames;
     benchmark::DoNotOptimize(T.data());
   }
   state.counters["vertices"] = cache.vertex_count();
-  state.SetLabel(std::string(solver) + " " + kMeshes[state.range(1)]);
+  state.SetLabel(std::string(deform::solver_name(solver)) + " " + kMeshes[state.range(1)]);
 }
 BENCHMARK(BM_Solve)->ArgsProduct({{0, 1}, {0, 1}, {4, 12}})->Unit(benchmark::kMicrosecond);
 
-// A handle set change: set_handles (factorization of the reduced system). Args: solver, mesh.
+// A handle set change: precompute_handles (factorization of the reduced system). Args: solver,
+// mesh.
 void BM_SetHandles(benchmark::State& state) {
   const deform::CharacterCache& cache = loaded(static_cast<int>(state.range(1)));
   const geometry::TriMesh mesh = deform::cache_mesh(cache);
   const auto handles = deform::extremity_handles(mesh, 6);
-  const auto s = deform::make_solver(kSolvers[state.range(0)], cache);
-  for (auto _ : state) s->set_handles(handles);
-  state.SetLabel(std::string(kSolvers[state.range(0)]) + " " + kMeshes[state.range(1)]);
+  const deform::SolverSections sections = deform::solver_sections(cache, kSolvers[state.range(0)]);
+  for (auto _ : state)
+    benchmark::DoNotOptimize(deform::precompute_handles(sections, handles).P.data());
+  state.SetLabel(std::string(deform::solver_name(kSolvers[state.range(0)])) + " " +
+                 kMeshes[state.range(1)]);
 }
 BENCHMARK(BM_SetHandles)->ArgsProduct({{0, 1}, {0, 1}})->Unit(benchmark::kMillisecond);
 

@@ -1,6 +1,7 @@
 // End to end: a synthetic truth sequence (a standing visitor who raises the left hand and pushes
 // the right one down, with tracker jitter) drives a character through the joint filter, the
-// preset's mapping and the reduced solver (deform::make_solver on a cache baked here), and each
+// preset's mapping and the reduced solver (deform::precompute_handles on a cache baked
+// here), and each
 // handle of the deformed mesh follows its joint's motion; when the visitor leaves, the
 // character is back at rest about a second later.
 #include <gtest/gtest.h>
@@ -114,10 +115,13 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   Motion motion = make_motion(character, preset, rest, lo, hi);
   ASSERT_EQ(motion.setup.handles, (std::vector<int>{0, 1, 2}));
 
-  auto solver = deform::make_solver("paper", *cache_);
   std::vector<deform::Handle> handles;
   for (int h : motion.setup.handles) handles.push_back({regions[static_cast<std::size_t>(h)]});
-  solver->set_handles(handles);
+  e2e::ShippedSolver solver{
+      deform::precompute_handles(deform::solver_sections(*cache_, deform::SolverKind::paper),
+                                 handles),
+      {}};
+  solver.state = deform::make_solve_state(solver.system);
   std::vector<float> T = deform::identity_transforms(cache_->transform_count());
   std::vector<float> X(static_cast<std::size_t>(cache_->vertex_count()) * 3);
   auto pose = [&]() -> Eigen::MatrixXd {
@@ -149,7 +153,7 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
       for (int c = 0; c < 3; ++c) s.position(k, c) += jitter(rng);
     s.timestamp_us = static_cast<std::uint64_t>(t * 1e6);
     const Targets& targets = motion_step(motion, s, t);
-    solver->solve(targets, T);
+    solver.solve(targets, T);
     if (frame >= 10) {  // while moving: the targets track the truth within a few frames' lag
       const Eigen::RowVector3d want = rest.row(0) + expected(left_at(t));
       EXPECT_LT((targets.row(0) - want).norm(), 0.12) << "frame " << frame;
@@ -175,8 +179,7 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
 
   // The visitor leaves: about a second later the character is back at rest.
   Skeleton nobody;
-  for (int frame = 0; frame < 33; ++frame, t += dt)
-    solver->solve(motion_step(motion, nobody, t), T);
+  for (int frame = 0; frame < 33; ++frame, t += dt) solver.solve(motion_step(motion, nobody, t), T);
   EXPECT_TRUE(motion.state.targets.isApprox(motion.setup.rest));
   Xp = pose();
   // The solver comes back from its warm start by iterating: every vertex within 0.5 % of the

@@ -5,6 +5,7 @@
 // a solver given the mapped handles.
 #include <filesystem>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,15 @@
 
 namespace mimic::motion::e2e {
 
+// The solver's handle system and its run state, solved together.
+struct ShippedSolver {
+  deform::HandleSystem system;
+  deform::SolveState state;
+  void solve(const deform::Targets& targets, std::span<float> transforms) {
+    deform::solve(system, state, targets, transforms);
+  }
+};
+
 struct ShippedScene {
   config::Character character;
   config::Preset preset;
@@ -29,7 +39,7 @@ struct ShippedScene {
   Eigen::Matrix<double, Eigen::Dynamic, 3> rest;  // their rest centroids
   Eigen::RowVector3d lo, hi;                      // the rest bbox
   Motion motion;
-  std::unique_ptr<deform::Solver> solver;  // handles set, in motion.setup.handles order
+  std::unique_ptr<ShippedSolver> solver;  // handles set, in motion.setup.handles order
 };
 
 // Empty when the sample mesh NAME.off is there, else why the test skips.
@@ -40,10 +50,9 @@ inline std::string shipped_samples_missing(const std::string& name) {
 }
 
 // folder: below <build>/tests/motion, where the cache is baked.
-inline std::unique_ptr<ShippedScene> load_shipped_scene(const std::string& name,
-                                                        const std::string& preset,
-                                                        const std::string& folder,
-                                                        const std::string& solver = "paper") {
+inline std::unique_ptr<ShippedScene> load_shipped_scene(
+    const std::string& name, const std::string& preset, const std::string& folder,
+    deform::SolverKind solver = deform::SolverKind::paper) {
   namespace fs = std::filesystem;
   const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion" / folder;
   fs::create_directories(dir);
@@ -66,11 +75,13 @@ inline std::unique_ptr<ShippedScene> load_shipped_scene(const std::string& name,
   scene->lo = scene->mesh.V.colwise().minCoeff();
   scene->hi = scene->mesh.V.colwise().maxCoeff();
   scene->motion = make_motion(scene->character, scene->preset, scene->rest, scene->lo, scene->hi);
-  scene->solver = deform::make_solver(solver, scene->cache);
   std::vector<deform::Handle> handles;
   for (const int h : scene->motion.setup.handles)
     handles.push_back({scene->regions[static_cast<std::size_t>(h)]});
-  scene->solver->set_handles(handles);
+  scene->solver = std::make_unique<ShippedSolver>();
+  scene->solver->system =
+      deform::precompute_handles(deform::solver_sections(scene->cache, solver), handles);
+  scene->solver->state = deform::make_solve_state(scene->solver->system);
   return scene;
 }
 

@@ -39,7 +39,7 @@ void PrintTo(const Sample& sample, std::ostream* os) {
 
 class SampleQuality : public ::testing::TestWithParam<Sample> {};
 
-ScriptedRun run_on(const std::filesystem::path& cache_path, const char* solver, int handles) {
+ScriptedRun run_on(const std::filesystem::path& cache_path, SolverKind solver, int handles) {
   const CharacterCache cache = CharacterCache::open(cache_path);
   const geometry::TriMesh mesh = cache_mesh(cache);
   ScriptedRunOptions options;
@@ -62,22 +62,23 @@ TEST_P(SampleQuality, ArapSolverMeetsTheTargetsAndPaperIsReported) {
   bake(mesh, ReducedSpaceOptions{}, 0, cache_path);
 
   std::vector<PoseQuality> arap;
-  for (const char* solver : {"arap", "paper"}) {
-    const ScriptedRun run = run_on(cache_path, solver, 6);
+  for (const SolverKind kind : {SolverKind::arap, SolverKind::paper}) {
+    const std::string solver(solver_name(kind));
+    const ScriptedRun run = run_on(cache_path, kind, 6);
     ASSERT_EQ(run.poses.size(), 3u);
     for (const PoseQuality& p : run.poses) {
       // The reference stops at 1e-6 relative change or 1000 iterations (the definition).
       std::printf("%s %s %-9s ratio %.3f residual %.5f rms %.5f folded %.6f (reference %d it%s)\n",
-                  sample.name, solver, p.pose.c_str(), p.arap_energy_ratio, p.handle_residual,
-                  p.rms_to_arap, p.folded_fraction, p.reference_iterations,
+                  sample.name, solver.c_str(), p.pose.c_str(), p.arap_energy_ratio,
+                  p.handle_residual, p.rms_to_arap, p.folded_fraction, p.reference_iterations,
                   p.reference_converged ? "" : ", at the cap");
       EXPECT_GE(p.arap_energy_ratio, 0.99) << p.pose;  // nothing beats the full optimum
     }
     const PoseQuality w = worst_pose(run.poses);
-    RecordProperty(std::string(solver) + "_arap_energy_ratio", std::to_string(w.arap_energy_ratio));
-    RecordProperty(std::string(solver) + "_handle_residual", std::to_string(w.handle_residual));
-    RecordProperty(std::string(solver) + "_folded_fraction", std::to_string(w.folded_fraction));
-    if (std::string(solver) == "arap") {
+    RecordProperty(solver + "_arap_energy_ratio", std::to_string(w.arap_energy_ratio));
+    RecordProperty(solver + "_handle_residual", std::to_string(w.handle_residual));
+    RecordProperty(solver + "_folded_fraction", std::to_string(w.folded_fraction));
+    if (kind == SolverKind::arap) {
       arap = run.poses;
       EXPECT_LE(w.arap_energy_ratio, sample.arap_ratio_bound);
       EXPECT_LE(w.handle_residual, 0.005);
