@@ -7,6 +7,30 @@ include(GoogleTest)
 set(MIMIC_SAMPLES_DIR ${CMAKE_BINARY_DIR}/samples CACHE PATH "Sample meshes fetched at build time")
 get_filename_component(MIMIC_SHARED_DATA_DIR ${PROJECT_SOURCE_DIR}/../shared/data ABSOLUTE)
 
+# Where ../shared is beside the checkout (CI has it), a test whose data is missing fails instead
+# of skipping (tests/support/test_data.hpp); in a fresh clone the skips stay, each saying why.
+if(IS_DIRECTORY ${MIMIC_SHARED_DATA_DIR})
+  set(require_test_data_default ON)
+else()
+  set(require_test_data_default OFF)
+endif()
+option(MIMIC_REQUIRE_TEST_DATA "A test without its data fails instead of skipping"
+       ${require_test_data_default})
+message(STATUS "Test data required: ${MIMIC_REQUIRE_TEST_DATA} (../shared/data: ${MIMIC_SHARED_DATA_DIR})")
+
+# What the tests need at run time beside the libraries they link: Mesa's EGL and its software
+# rasterizers (the render tests, the scene's board probe). Missing, the configure fails here
+# rather than a suite failing or vanishing later.
+find_file(MIMIC_MESA_EGL NAMES libEGL_mesa.so.0 PATH_SUFFIXES ${CMAKE_LIBRARY_ARCHITECTURE}
+          PATHS /usr/lib NO_CACHE)
+find_file(MIMIC_MESA_SWRAST NAMES swrast_dri.so PATH_SUFFIXES ${CMAKE_LIBRARY_ARCHITECTURE}/dri
+          PATHS /usr/lib NO_CACHE)
+if(NOT MIMIC_MESA_EGL OR NOT MIMIC_MESA_SWRAST)
+  message(FATAL_ERROR "Mesa's EGL and software rasterizer not found (libEGL_mesa.so.0: "
+          "'${MIMIC_MESA_EGL}', dri/swrast_dri.so: '${MIMIC_MESA_SWRAST}'): the render tests need "
+          "them. Install libegl-mesa0 and libgl1-mesa-dri (toolchains/install-deps).")
+endif()
+
 # On a cross build the tests run under the toolchain's emulator (qemu-user). A test that starts a
 # program of its own must start it through the same emulator: MIMIC_TEST_EMULATOR is that command
 # line ("" on a native build). Mesa's llvmpipe JIT crashes under qemu-user on this host kind
@@ -31,7 +55,8 @@ function(mimic_add_test name)
     MIMIC_SHARED_DATA_DIR="${MIMIC_SHARED_DATA_DIR}"
     MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"
-    MIMIC_TEST_EMULATOR="${MIMIC_TEST_EMULATOR}")
+    MIMIC_TEST_EMULATOR="${MIMIC_TEST_EMULATOR}"
+    MIMIC_REQUIRE_TEST_DATA=$<BOOL:${MIMIC_REQUIRE_TEST_DATA}>)
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()

@@ -12,6 +12,7 @@
 #include "firmware/capture/sensor_model.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::capture {
 namespace {
@@ -187,7 +188,7 @@ TEST_F(DumpTest, WriterRefusesToOverwriteUnlessAsked) {
 
 TEST(OpenissStanding, EveryFileOfTheRealRecordingValidates) {
   const fs::path dir = fs::path(MIMIC_SHARED_DATA_DIR) / "kinect/openiss-standing";
-  if (!fs::exists(dir / "INDEX.txt")) GTEST_SKIP() << "shared data absent: " << dir;
+  if (!fs::exists(dir / "INDEX.txt")) MIMIC_WITHOUT_TEST_DATA() << "shared data absent: " << dir;
   const DumpIndex index = validate_dump(dir);
   EXPECT_EQ(index.depth_count(), 120);
 }

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "tests/config/config_test_support.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::test {
 namespace {
@@ -16,7 +17,8 @@ namespace fs = std::filesystem;
 TEST(CheckShippedConfigs, AllWellOnceBaked) {
   const fs::path samples(MIMIC_SAMPLES_DIR);
   if (!fs::exists(samples / "meshes" / "cow.off"))
-    GTEST_SKIP() << "no sample meshes in " << samples << " (build the `samples` target)";
+    MIMIC_WITHOUT_TEST_DATA() << "no sample meshes in " << samples
+                              << " (build the `samples` target)";
   const fs::path caches = scratch_dir();
   const std::string env = "MIMIC_SAMPLES=" + quoted(samples) + " MIMIC_CACHE=" + quoted(caches);
   const fs::path configs = fs::path(MIMIC_SOURCE_DIR) / "configs";

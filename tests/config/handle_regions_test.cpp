@@ -9,6 +9,7 @@
 #include "firmware/core/error.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "tests/config/config_test_support.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::config {
 namespace {
@@ -97,7 +98,8 @@ TEST(HandleRegions, GeodesicExtremaOfAnEllipsoidIncludeItsTwoTips) {
 
 TEST(HandleRegions, GeodesicExtremaOfAHumanAreItsHeadHandsAndFeet) {
   const fs::path file = fs::path(MIMIC_SAMPLES_DIR) / "meshes" / "man.off";
-  if (!fs::exists(file)) GTEST_SKIP() << "no sample mesh " << file << " (build `samples`)";
+  if (!fs::exists(file))
+    MIMIC_WITHOUT_TEST_DATA() << "no sample mesh " << file << " (build `samples`)";
   const geometry::TriMesh mesh = read_rest_mesh(file);  // standing, z up, A-pose
   const auto extrema = geodesic_extrema(mesh, 5);
   ASSERT_EQ(extrema.size(), 5u);
@@ -167,7 +169,8 @@ TEST(HandleRegions, OverlapsAreReportedOncePerPair) {
 TEST(HandleRegions, ShippedCharactersResolveToDisjointNonEmptyRegions) {
   const fs::path samples = fs::path(MIMIC_SAMPLES_DIR);
   if (!fs::exists(samples / "meshes" / "cow.off"))
-    GTEST_SKIP() << "no sample meshes in " << samples << " (build the `samples` target)";
+    MIMIC_WITHOUT_TEST_DATA() << "no sample meshes in " << samples
+                              << " (build the `samples` target)";
   LoadOptions o;
   o.variables["MIMIC_SAMPLES"] = samples.string();
   o.variables["MIMIC_CACHE"] = (samples / "caches").string();

@@ -8,6 +8,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "tests/support/test_data.hpp"
 
 using ::testing::HasSubstr;
 namespace fs = std::filesystem;
@@ -78,7 +79,7 @@ TEST(Import, ReadsGlbAndFbxBoxes) {
   const fs::path gltf = "/usr/share/assimp/models/glTF2/BoxTextured-glTF/BoxTextured.gltf";
   const fs::path fbx = "/usr/share/assimp/models/FBX/box.fbx";
   if (!fs::exists(glb) || !fs::exists(fbx) || !fs::exists(gltf))
-    GTEST_SKIP() << "assimp-testmodels not installed";
+    MIMIC_WITHOUT_TEST_DATA() << "assimp-testmodels not installed";
   for (const auto& p : {glb, gltf, fbx}) {
     const auto r = mimic::geometry::import_mesh(p);
     EXPECT_EQ(r.mesh.vertex_count(), 8) << p;  // 24 split corners of a cube, welded

@@ -3,8 +3,8 @@
 # names), and each test runs in its own process (fakenect keeps its playback state in globals).
 set(fakenect_dir ${FREENECT_LIBDIR}/fakenect)
 if(NOT EXISTS ${fakenect_dir}/libfreenect.so)
-  message(STATUS "fakenect not found in ${fakenect_dir}: the Kinect adapter tests are skipped")
-  return()
+  message(FATAL_ERROR "fakenect not found in ${fakenect_dir}: the Kinect adapter tests need it. "
+          "Install libfreenect-dev (toolchains/install-deps).")
 endif()
 add_executable(test_kinect kinect_fakenect_test.cpp)
 target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture mimic_simulate mimic_geometry GTest::gtest
@@ -18,7 +18,8 @@ target_compile_definitions(test_kinect PRIVATE
   MIMIC_SHARED_DATA_DIR="${MIMIC_SHARED_DATA_DIR}"
   MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}"
   MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}"
-  MIMIC_FAKENECT_LIBRARY_DIR="${fakenect_dir}")
+  MIMIC_FAKENECT_LIBRARY_DIR="${fakenect_dir}"
+  MIMIC_REQUIRE_TEST_DATA=$<BOOL:${MIMIC_REQUIRE_TEST_DATA}>)
 gtest_discover_tests(test_kinect DISCOVERY_TIMEOUT 60
   PROPERTIES LABELS "host" TIMEOUT 120
   ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir}")

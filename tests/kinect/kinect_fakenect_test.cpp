@@ -20,6 +20,7 @@
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "firmware/simulate/kinect_simulator.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::kinect {
 namespace {
@@ -125,7 +126,8 @@ TEST_F(FakenectTest, FindsTheFakenectLibrary) {
 
 TEST_F(FakenectTest, OpenissRecordingArrivesComplete) {
   expect_fakenect();
-  if (!fs::exists(openiss() / "INDEX.txt")) GTEST_SKIP() << "shared data absent: " << openiss();
+  if (!fs::exists(openiss() / "INDEX.txt"))
+    MIMIC_WITHOUT_TEST_DATA() << "shared data absent: " << openiss();
   expect_complete_replay(openiss(), 30s);
 }
 
@@ -201,7 +203,8 @@ TEST_F(FakenectTest, EndOfDumpIsALostDeviceRetriedWithoutHangOrCrash) {
 
 TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
   expect_fakenect();
-  if (!fs::exists(openiss() / "INDEX.txt")) GTEST_SKIP() << "shared data absent: " << openiss();
+  if (!fs::exists(openiss() / "INDEX.txt"))
+    MIMIC_WITHOUT_TEST_DATA() << "shared data absent: " << openiss();
   const capture::DumpIndex original = capture::read_dump_index(openiss());
   play(openiss());
   KinectOptions options;

@@ -19,6 +19,7 @@
 #include "firmware/motion/motion.hpp"
 #include "tests/geometry/test_meshes.hpp"
 #include "tests/motion/shipped_scene.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::motion {
 namespace {
@@ -195,7 +196,7 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
 // hand (masked to x and y), feet <- feet, on a cache baked here from the build tree's samples.
 TEST(EndToEndShipped, CowPegasusFollowsTheHands) {
   if (const std::string missing = e2e::shipped_samples_missing("cow"); !missing.empty())
-    GTEST_SKIP() << missing;
+    MIMIC_WITHOUT_TEST_DATA() << missing;
   const auto shipped = e2e::load_shipped_scene("cow", "pegasus", "cow-e2e");
   auto& [character, preset, cache, mesh, regions, rest, lo, hi, motion, solver] = *shipped;
   ASSERT_EQ(motion.setup.handles.size(), 6u);  // all six mapped

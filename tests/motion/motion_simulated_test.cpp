@@ -17,6 +17,7 @@
 #include "firmware/motion/motion.hpp"
 #include "firmware/simulate/kinect_simulator.hpp"
 #include "tests/motion/shipped_scene.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::motion {
 namespace {
@@ -26,9 +27,9 @@ namespace fs = std::filesystem;
 TEST(EndToEndSimulated, ArmadilloMirrorFollowsACmuClip) {
   const fs::path clip_file = "/usr/share/assimp/models/BVH/01_03.bvh";
   if (!fs::exists(clip_file))
-    GTEST_SKIP() << "assimp-testmodels not installed (" << clip_file << ")";
+    MIMIC_WITHOUT_TEST_DATA() << "assimp-testmodels not installed (" << clip_file << ")";
   if (const std::string missing = e2e::shipped_samples_missing("armadillo"); !missing.empty())
-    GTEST_SKIP() << missing;
+    MIMIC_WITHOUT_TEST_DATA() << missing;
   const auto shipped = e2e::load_shipped_scene("armadillo", "mirror", "simulated-e2e");
   auto& [character, preset, cache, mesh, regions, rest, lo, hi, motion, solver] = *shipped;
   std::vector<float> T = deform::identity_transforms(cache.transform_count());

@@ -12,6 +12,13 @@ target_link_libraries(mimic_render_test_support PUBLIC mimic_render mimic_geomet
 mimic_add_test(render_test
   SOURCES renderer_test.cpp render_errors_test.cpp render_units_test.cpp kms_surface_test.cpp
   DEPS mimic_render_test_support mimic_display)
+# The program render_errors_test starts with Mesa's environment changed (one per case).
+add_executable(render_error_child render_error_child.cpp)
+target_link_libraries(render_error_child PRIVATE mimic_render_test_support mimic_display
+                                                 mimic_warnings)
+add_dependencies(render_test render_error_child)
+target_compile_definitions(render_test PRIVATE
+  RENDER_ERROR_CHILD="$<TARGET_FILE:render_error_child>")
 
 # `mimic render` run as a user runs it: argument and truth.csv errors, a baked truth sequence.
 if(TARGET mimic)

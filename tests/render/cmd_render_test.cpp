@@ -17,6 +17,7 @@
 #include "firmware/core/skeleton.hpp"
 #include "firmware/render/image_compare.hpp"
 #include "firmware/render/png.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::render {
 namespace {
@@ -158,7 +159,7 @@ TEST_F(CmdRender, BadArguments) {
 
 TEST_F(CmdRender, TruthSequenceMovesTheCharacter) {
   const fs::path man = fs::path(MIMIC_SAMPLES_DIR) / "meshes" / "man.off";
-  if (!fs::exists(man)) GTEST_SKIP() << "sample mesh man.off not fetched";
+  if (!fs::exists(man)) MIMIC_WITHOUT_TEST_DATA() << "sample mesh man.off not fetched";
   const std::string environment =
       fmt::format("MIMIC_SAMPLES={} MIMIC_CACHE={}", MIMIC_SAMPLES_DIR, dir_.string());
   ToolRun r = run(fmt::format("bake {} -o {}", man.string(), (dir_ / "man.cache").string()));

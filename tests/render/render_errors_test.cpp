@@ -18,35 +18,11 @@ namespace mimic::render {
 namespace {
 
 // Mesa reads its environment when EGL first loads a driver, and a process with llvmpipe's threads
-// cannot fork safely: so each case runs this same test binary again, with the environment set,
-// as a child that draws one frame and prints the mimic::Error it got.
-TEST(RenderErrorsChild, DrawOneFrame) {
-  if (std::getenv("MIMIC_RENDER_ERROR_CHILD") == nullptr) GTEST_SKIP() << "runs as a child only";
-  try {
-    display::OffscreenSurface surface(64, 64);
-    const testing::SkinnedMesh figure = testing::generated_figure(4);
-    Renderer renderer(surface);
-    renderer.set_character(figure.character(), Look{});
-    renderer.render(testing::rest_pose(figure));
-    std::printf("MIMIC-NO-ERROR\n");
-  } catch (const Error& e) {
-    std::printf("MIMIC-ERROR: %s\n", e.what());
-  }
-}
-
-// This test program's own path (under qemu-user, /proc/self/exe names the emulated program).
-std::string self_path() {
-  std::string path(4096, '\0');
-  const ssize_t n = readlink("/proc/self/exe", path.data(), path.size());
-  path.resize(n > 0 ? static_cast<std::size_t>(n) : 0);
-  return path;
-}
-
-// The child's error message, or what it printed when there was none.
+// cannot fork safely: so each case runs a child program (render_error_child.cpp) with the
+// environment set, which draws one frame and prints the mimic::Error it got.
 std::string error_in_child(const std::string& environment) {
-  const std::string command = environment + " MIMIC_RENDER_ERROR_CHILD=1 EGL_LOG_LEVEL=fatal " +
-                              MIMIC_TEST_EMULATOR + " " + self_path() +
-                              " --gtest_filter=RenderErrorsChild.DrawOneFrame 2>&1";
+  const std::string command = environment + " EGL_LOG_LEVEL=fatal " + MIMIC_TEST_EMULATOR + " " +
+                              RENDER_ERROR_CHILD + " 2>&1";
   FILE* child = popen(command.c_str(), "r");
   if (child == nullptr) return "popen failed";
   std::string output;

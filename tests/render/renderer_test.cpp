@@ -9,6 +9,7 @@
 #include "firmware/render/renderer.hpp"
 #include "platform/display/offscreen_surface.hpp"
 #include "tests/render/render_support.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::render {
 namespace {
@@ -52,7 +53,7 @@ class Golden : public ::testing::TestWithParam<Sample> {};
 TEST_P(Golden, RestAndBentPose) {
   const Sample& s = GetParam();
   const auto path = testing::sample_mesh(s.name);
-  if (path.empty()) GTEST_SKIP() << "sample mesh " << s.name << " not fetched";
+  if (path.empty()) MIMIC_WITHOUT_TEST_DATA() << "sample mesh " << s.name << " not fetched";
   const testing::SkinnedMesh mesh = testing::band_skin(path, s.up, 8);
   const Image rest = draw(mesh, look_of(s), testing::rest_pose(mesh));
   const Image bent = draw(mesh, look_of(s), testing::bend_pose(mesh, 50.0f));
@@ -123,7 +124,7 @@ TEST(BlendPaths, GpuNormalsFollowTheBlendedSurfaceUnderStretch) {
 
 TEST(BlendPaths, GpuBlendMatchesCpuOnSampleWithPaddedSlots) {
   const auto path = testing::sample_mesh(kArmadillo.name);
-  if (path.empty()) GTEST_SKIP() << "sample mesh armadillo not fetched";
+  if (path.empty()) MIMIC_WITHOUT_TEST_DATA() << "sample mesh armadillo not fetched";
   // 2 + 5 slots: two uvec4 attributes, zero weights in front of the real ones.
   const testing::SkinnedMesh mesh = testing::band_skin(path, kArmadillo.up, 8, 5);
   const auto transforms = testing::bend_pose(mesh, -45.0f);

@@ -14,6 +14,7 @@
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/simulate/kinect_simulator.hpp"
 #include "tests/simulate/simulate_fixtures.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::simulate {
 namespace {
@@ -45,7 +46,8 @@ capture::DepthStatistics simulated_statistics(const char* clip_name, std::uint64
 
 TEST(Realism, SimulatedHolesAndNoiseMatchARealKinect) {
   const auto dir = test::openiss_path();
-  if (!std::filesystem::exists(dir / "INDEX.txt")) GTEST_SKIP() << "shared data absent: " << dir;
+  if (!std::filesystem::exists(dir / "INDEX.txt"))
+    MIMIC_WITHOUT_TEST_DATA() << "shared data absent: " << dir;
   const capture::DepthStatistics real = recording_statistics(dir);
   capture::DepthStatistics sim = simulated_statistics("01_01.bvh", 3, 10);
   sim.add(simulated_statistics("Boxing_Toes.bvh", 4, 10));

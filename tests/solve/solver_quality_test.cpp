@@ -17,6 +17,7 @@
 #include "firmware/deform/solver_quality.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "tests/solve/test_meshes.hpp"
+#include "tests/support/test_data.hpp"
 
 namespace mimic::deform {
 namespace {
@@ -52,8 +53,8 @@ TEST_P(SampleQuality, ArapSolverMeetsTheTargetsAndPaperIsReported) {
   const Sample sample = GetParam();
   const std::filesystem::path source = testing::sample_mesh(sample.name);
   if (source.empty()) {
-    GTEST_SKIP() << "sample mesh " << sample.name << ".off not in " << MIMIC_SAMPLES_DIR
-                 << "/meshes (fetch the samples first)";
+    MIMIC_WITHOUT_TEST_DATA() << "sample mesh " << sample.name << ".off not in "
+                              << MIMIC_SAMPLES_DIR << "/meshes (fetch the samples first)";
   }
   const std::filesystem::path cache_path = std::filesystem::path(MIMIC_BINARY_DIR) / "tests" /
                                            "solve" / (std::string(sample.name) + "-quality.mimic");
