@@ -14,6 +14,13 @@ Motion make_motion(const config::Character& character, const config::Preset& pre
   return m;
 }
 
+void reset(Motion& m) {
+  reset(m.filter);
+  reset(m.setup, m.state);
+  m.joints.setZero();
+  m.last_time = -1;
+}
+
 const Targets& motion_step(Motion& m, const Skeleton& skeleton, double time) {
   const double dt = m.last_time < 0 ? 0.0 : std::max(0.0, time - m.last_time);
   m.last_time = time;

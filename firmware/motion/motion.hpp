@@ -20,8 +20,12 @@ Motion make_motion(const config::Character& character, const config::Preset& pre
                    const Targets& rest_centroids, const Eigen::RowVector3d& rest_min,
                    const Eigen::RowVector3d& rest_max);
 
+// Back to rest at once: the filter restarts, the offsets are 0 (the targets at rest), no user.
+// Allocates nothing.
+void reset(Motion& motion);
+
 // One frame at `time` seconds (monotonic). A new user (tracked after none) restarts the filter.
-// Returns the m by 3 handle targets, in motion.setup.handles order.
+// Returns the m by 3 handle targets, in motion.setup.handles order. Allocates nothing.
 const Targets& motion_step(Motion& motion, const Skeleton& skeleton, double time);
 
 }  // namespace mimic::motion

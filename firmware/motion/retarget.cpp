@@ -89,12 +89,23 @@ RetargetSetup retarget_precompute(const config::Character& character, const conf
 
 RetargetState make_retarget_state(const RetargetSetup& setup) {
   RetargetState st;
-  st.offset = Targets::Zero(setup.rest.rows(), 3);
-  st.offset_at_loss = st.offset;
-  st.targets = setup.rest;
-  st.previous.setZero();
-  st.visitor_height = kDefaultHeightMm;
+  st.offset.resize(setup.rest.rows(), 3);
+  st.offset_at_loss.resize(setup.rest.rows(), 3);
+  st.targets.resize(setup.rest.rows(), 3);
+  reset(setup, st);
   return st;
+}
+
+void reset(const RetargetSetup& setup, RetargetState& st) {
+  st.offset.setZero();
+  st.offset_at_loss.setZero();
+  st.targets = setup.rest;  // same shape: no reallocation
+  st.previous.setZero();
+  st.have_previous = false;
+  st.user = false;
+  st.lost_for = 0;
+  st.visitor_height = kDefaultHeightMm;
+  st.height_samples = 0;
 }
 
 std::optional<double> visitor_height_mm(const JointPositions& p, const SkeletonFilter& filter) {

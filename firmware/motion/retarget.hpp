@@ -76,6 +76,10 @@ struct RetargetState {
 
 RetargetState make_retarget_state(const RetargetSetup& setup);
 
+// Back to rest at once (offsets 0, targets at rest, no user, the default height), in place:
+// allocates nothing.
+void reset(const RetargetSetup& setup, RetargetState& state);
+
 // The visitor's height (mm) from bone lengths, which do not change when they crouch or reach:
 // Head..HipCenter along the spine, plus the mean leg (Hip..Ankle), plus 150 mm for the crown,
 // the pelvis and the foot. nullopt when those joints are not all valid.

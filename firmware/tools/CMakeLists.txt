@@ -17,7 +17,8 @@ target_link_libraries(mimic PRIVATE mimic_warnings CLI11::CLI11 mimic_core PkgCo
 # Modules the commands use are linked when they exist (each helper's folder adds its library).
 foreach(lib mimic_geometry mimic_import mimic_deform_runtime mimic_deform_bake
             mimic_deform_quality mimic_capture mimic_kinect mimic_simulate
-            mimic_tracking mimic_tracking_truth mimic_motion mimic_config mimic_render mimic_display)
+            mimic_tracking mimic_tracking_truth mimic_motion mimic_config mimic_render
+            mimic_scene mimic_display)
   if(TARGET ${lib})
     target_link_libraries(mimic PRIVATE ${lib})
   endif()

@@ -5,8 +5,8 @@
 //
 // Without --truth: the rest pose, one PNG. With --truth (the truth.csv of `mimic simulate`): every
 // frame's 20 joints go the way they will in mimicd: the joint filter (Eq. 4), the preset's mapping
-// (Eq. 5-7), the reduced solver (Eq. 8-9), X = W R on the GPU; one PNG a frame,
-// DIR/frame_NNNNN.png.
+// (Eq. 5-7), the reduced solver (Eq. 8-9), X = W R on the GPU, through the scene set-up mimicd
+// runs (firmware/scene); one PNG a frame, DIR/frame_NNNNN.png.
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -21,19 +21,17 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/config/config.hpp"
-#include "firmware/config/handle_regions.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/core/skeleton.hpp"
+#include "firmware/deform/blend.hpp"
 #include "firmware/deform/cache.hpp"
-#include "firmware/deform/reduced_space.hpp"
 #include "firmware/deform/solver.hpp"
-#include "firmware/deform/solver_quality.hpp"
-#include "firmware/motion/motion.hpp"
 #include "firmware/render/image.hpp"
 #include "firmware/render/png.hpp"
 #include "firmware/render/renderer.hpp"
+#include "firmware/scene/scene.hpp"
 #include "firmware/tools/support_solver.hpp"
 #include "platform/display/offscreen_surface.hpp"
 
@@ -170,36 +168,6 @@ std::vector<TruthFrame> read_truth(const std::filesystem::path& path) {
   return frames;
 }
 
-// ---- the character --------------------------------------------------------------------------
-
-// The character: its cache (opened, checked fresh against the mesh for a config) and its look.
-struct Loaded {
-  std::optional<config::Character> config;
-  deform::CharacterCache cache;
-  render::Look look;
-};
-
-Loaded load(const std::string& argument) {
-  const std::filesystem::path path(argument);
-  if (path.extension() != ".toml") {
-    return Loaded{std::nullopt, deform::CharacterCache::open(path), render::Look{}};
-  }
-  config::Character character = config::load_character(path);
-  if (!std::filesystem::exists(character.cache))
-    throw error_at(character.cache.string(),
-                   fmt::format("no cache for character '{}': run `mimic bake {} -o {}`",
-                               character.name, character.mesh.string(), character.cache.string()));
-  deform::CacheOpenOptions options;
-  options.source_mesh = character.mesh;
-  deform::CharacterCache cache = deform::CharacterCache::open(character.cache, options);
-  render::Look look;
-  look.colour = character.color;
-  look.orientation = character.display.rotation.cast<float>();
-  look.margin = static_cast<float>(character.display.margin);
-  look.zoom = static_cast<float>(character.display.zoom);
-  return Loaded{std::move(character), std::move(cache), look};
-}
-
 // -o DIR/ (or an existing directory) or a .png file.
 struct Output {
   std::filesystem::path path;
@@ -222,32 +190,38 @@ std::filesystem::path output_file(const Output& output, const std::string& name)
   return output.path / (name + ".png");
 }
 
-// The motion path of mimicd for one character and preset: filter -> mapping -> solver.
-struct Animation {
-  motion::Motion motion;
-  deform::HandleSystem system;
-  deform::SolveState state;
+// The character to draw: a bare cache (drawn as baked) or a character config, set up as mimicd
+// sets it up (firmware/scene: its cache checked fresh, its regions, the preset's motion and
+// solver).
+struct Drawn {
+  std::optional<deform::CharacterCache> bare;
+  std::optional<scene::Scene> scene;
 };
 
-Animation make_animation(const config::Character& character, const config::Preset& preset,
-                         const deform::CharacterCache& cache, const RenderArgs& a) {
-  // The baked mesh (the cache was checked fresh against character.mesh when it was opened):
-  // its vertex indices are the ones the solver's handles refer to.
-  const geometry::TriMesh mesh = deform::cache_mesh(cache);
-  const std::vector<config::Region> regions = config::resolve_handle_regions(character, mesh);
-  const auto centroids = config::region_centroids(mesh, regions);
-  Animation animation;
-  animation.motion = motion::make_motion(character, preset, centroids, mesh.V.colwise().minCoeff(),
-                                         mesh.V.colwise().maxCoeff());
-  std::vector<deform::Handle> handles;
-  for (const int h : animation.motion.setup.handles)
-    handles.push_back(deform::Handle{regions[static_cast<std::size_t>(h)]});
-  deform::SolverOptions options;
-  options.iterations = a.iterations;
-  animation.system =
-      deform::precompute_handles(deform::solver_sections(cache, a.solver, options), handles);
-  animation.state = deform::make_solve_state(animation.system);
-  return animation;
+Drawn load(const RenderArgs& a, bool sequence) {
+  const std::filesystem::path path(a.character);
+  if (path.extension() != ".toml") {
+    if (!a.preset.empty() || sequence)
+      throw error_at(a.preset.empty() ? "--truth" : "--preset",
+                     "a preset needs a character config (.toml), not a bare cache");
+    return Drawn{deform::CharacterCache::open(path), std::nullopt};
+  }
+  config::Character character = config::load_character(path);
+  std::vector<config::Preset> presets;
+  if (!a.preset.empty()) {
+    presets.push_back(config::load_preset_named(character, a.preset));  // names real handles
+  } else if (sequence) {
+    if (character.presets.empty())
+      throw error_at(character.file.string(),
+                     "--truth needs a preset and the character lists none: give --preset");
+    presets.push_back(config::load_preset(character.presets.front(), character));
+  }
+  scene::SceneOptions options;
+  options.solver = a.solver;
+  options.solver_options.iterations = a.iterations;
+  std::vector<scene::CharacterScene> characters;
+  characters.push_back(scene::prepare_character(character, std::move(presets), options));
+  return Drawn{std::nullopt, scene::make_scene(std::move(characters))};
 }
 
 void run_render(const RenderArgs& a) {
@@ -261,50 +235,44 @@ void run_render(const RenderArgs& a) {
                                        a.output));
     truth = read_truth(a.truth);
   }
-  Loaded loaded = load(a.character);
-  std::optional<config::Preset> preset;
-  if (!a.preset.empty() || !truth.empty()) {
-    if (!loaded.config)
-      throw error_at(a.preset.empty() ? "--truth" : "--preset",
-                     "a preset needs a character config (.toml), not a bare cache");
-    if (!a.preset.empty()) {
-      preset = config::load_preset_named(*loaded.config, a.preset);  // names real handles
-    } else {
-      if (loaded.config->presets.empty())
-        throw error_at(loaded.config->file.string(),
-                       "--truth needs a preset and the character "
-                       "lists none: give --preset");
-      preset = config::load_preset(loaded.config->presets.front(), *loaded.config);
-    }
-  }
+  Drawn drawn = load(a, !truth.empty());
 
   display::OffscreenSurface surface(size.width, size.height);
   render::RendererOptions options;
   options.blend = a.cpu ? render::BlendPath::cpu : render::BlendPath::gpu;
   options.samples = a.samples;
   render::Renderer renderer(surface, options);
-  renderer.set_character(render::Character{loaded.cache.skin(), loaded.cache.faces()}, loaded.look);
-  std::vector<float> transforms = deform::identity_transforms(loaded.cache.transform_count());
+  if (drawn.bare) {
+    renderer.set_character(render::Character{drawn.bare->skin(), drawn.bare->faces()},
+                           render::Look{});
+  } else {
+    const scene::CharacterScene& c = scene::current_character(*drawn.scene);
+    renderer.set_character(scene::render_character(c), c.look);
+  }
   if (truth.empty()) {
-    renderer.render(transforms);
+    if (drawn.bare)
+      renderer.render(deform::identity_transforms(drawn.bare->transform_count()));
+    else
+      renderer.render(scene::current_character(*drawn.scene).transforms);
     const std::filesystem::path file = output_file(output, "rest");
     render::write_png(file, render::read_pixels(renderer.last_target()));
-    log::info("{}: rest pose, {} vertices, {}x{} -> {}", a.character, loaded.cache.vertex_count(),
+    log::info("{}: rest pose, {} vertices, {}x{} -> {}", a.character,
+              drawn.bare ? drawn.bare->vertex_count()
+                         : scene::current_character(*drawn.scene).cache.vertex_count(),
               size.width, size.height, file.string());
     return;
   }
 
-  Animation animation = make_animation(*loaded.config, *preset, loaded.cache, a);
   for (const TruthFrame& f : truth) {
     const double time = static_cast<double>(f.skeleton.timestamp_us) * 1e-6;
-    deform::solve(animation.system, animation.state,
-                  motion::motion_step(animation.motion, f.skeleton, time), transforms);
-    renderer.render(transforms);
+    renderer.render(scene::step(*drawn.scene, f.skeleton, time));
     render::write_png(output_file(output, fmt::format("frame_{:05d}", f.frame)),
                       render::read_pixels(renderer.last_target()));
   }
-  log::info("{} with preset {}: {} frames of {}, {}x{} -> {}", a.character, preset->name,
-            truth.size(), a.truth, size.width, size.height, output.path.string());
+  const scene::CharacterScene& c = scene::current_character(*drawn.scene);
+  log::info("{} with preset {}: {} frames of {}, {}x{} -> {}", a.character,
+            c.presets.front().preset.name, truth.size(), a.truth, size.width, size.height,
+            output.path.string());
 }
 
 }  // namespace

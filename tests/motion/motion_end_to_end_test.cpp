@@ -1,24 +1,24 @@
 // End to end: a synthetic truth sequence (a standing visitor who raises the left hand and pushes
-// the right one down, with tracker jitter) drives a character through the joint filter, the
-// preset's mapping and the reduced solver (deform::precompute_handles on a cache baked
-// here), and each
-// handle of the deformed mesh follows its joint's motion; when the visitor leaves, the
-// character is back at rest about a second later.
+// the right one down, with tracker jitter) drives a character through the scene set-up that
+// mimicd runs (firmware/scene: the joint filter, the preset's mapping and the reduced solver on a
+// cache baked here), with either solver kind, and each handle of the deformed mesh follows its
+// joint's motion; when the visitor leaves, the character is back at rest about a second later.
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "firmware/config/config.hpp"
-#include "firmware/config/handle_regions.hpp"
-#include "firmware/config/validate.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/blend.hpp"
 #include "firmware/deform/cache.hpp"
-#include "firmware/deform/solver.hpp"
-#include "firmware/deform/solver_quality.hpp"
+#include "firmware/geometry/mesh_io.hpp"
 #include "firmware/motion/motion.hpp"
+#include "firmware/scene/scene.hpp"
 #include "tests/geometry/test_meshes.hpp"
-#include "tests/motion/shipped_scene.hpp"
+#include "tests/scene/shipped_character.hpp"
+#include "tests/support/solver_kind_print.hpp"
 #include "tests/support/test_data.hpp"
 
 namespace mimic::motion {
@@ -55,27 +55,29 @@ Eigen::RowVector3d right_at(double t) {
   return smooth(t) * kRightMove;
 }
 
-class EndToEnd : public ::testing::Test {
+// A limb-like ellipsoid (tips at x = +-3) written as a character's mesh and baked beside it.
+class EndToEnd : public ::testing::TestWithParam<deform::SolverKind> {
  protected:
   static void SetUpTestSuite() {
-    const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion";
+    // One folder per process: ctest runs each test of the suite in a process of its own.
+    const fs::path dir = fs::path(MIMIC_BINARY_DIR) / "tests" / "motion" /
+                         ("ellipsoid-e2e-" + std::to_string(getpid()));
     fs::create_directories(dir);
-    path_ = new fs::path(dir / "ellipsoid-e2e.mimic");
     geometry::TriMesh mesh = test::icosphere(3);
-    mesh.V.col(0) *= 3;  // a limb-like body: tips at x = +-3
-    deform::bake(mesh, deform::ReducedSpaceOptions{}, 42, *path_);
-    cache_ = new deform::CharacterCache(deform::CharacterCache::open(*path_));
+    mesh.V.col(0) *= 3;
+    geometry::write_off(dir / "ellipsoid.off", mesh);
+    deform::bake(geometry::read_off(dir / "ellipsoid.off"), deform::ReducedSpaceOptions{},
+                 deform::source_hash(dir / "ellipsoid.off", deform::bake_params({})),
+                 dir / "ellipsoid.mimic");
+    dir_ = new fs::path(dir);
   }
   static void TearDownTestSuite() {
-    delete cache_;
-    fs::remove(*path_);
-    delete path_;
+    fs::remove_all(*dir_);
+    delete dir_;
   }
-  static fs::path* path_;
-  static deform::CharacterCache* cache_;
+  static fs::path* dir_;
 };
-fs::path* EndToEnd::path_ = nullptr;
-deform::CharacterCache* EndToEnd::cache_ = nullptr;
+fs::path* EndToEnd::dir_ = nullptr;
 
 config::HandleRegion sphere(const std::string& name, Eigen::Vector3d c, double r, bool anchor) {
   config::HandleRegion h;
@@ -99,10 +101,11 @@ Eigen::RowVector3d centroid(const Eigen::MatrixXd& X, const std::vector<int>& re
   return c / static_cast<double>(region.size());
 }
 
-TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
-  const geometry::TriMesh mesh = deform::cache_mesh(*cache_);
+TEST_P(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   config::Character character;
   character.name = "ellipsoid";
+  character.mesh = *dir_ / "ellipsoid.off";
+  character.cache = *dir_ / "ellipsoid.mimic";
   character.handles = {sphere("plus", {3, 0, 0}, 0.7, false),
                        sphere("minus", {-3, 0, 0}, 0.7, false),
                        sphere("belly", {0, -1, 0}, 0.45, true)};
@@ -110,25 +113,23 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
   preset.name = "test";
   preset.mirror = false;
   preset.mappings = {map("plus", Joint::HandLeft), map("minus", Joint::HandRight)};
-  const auto regions = config::resolve_handle_regions(character, mesh);
-  const auto rest = config::region_centroids(mesh, regions);
-  const Eigen::RowVector3d lo = mesh.V.colwise().minCoeff(), hi = mesh.V.colwise().maxCoeff();
-  Motion motion = make_motion(character, preset, rest, lo, hi);
+  scene::SceneOptions options;
+  options.solver = GetParam();
+  std::vector<scene::CharacterScene> characters;
+  characters.push_back(scene::prepare_character(character, {preset}, options));
+  scene::Scene scene = scene::make_scene(std::move(characters));
+  const scene::CharacterScene& c = scene::current_character(scene);
+  const geometry::TriMesh mesh = deform::cache_mesh(c.cache);
+  const std::vector<config::Region>& regions = c.regions;
+  const Targets& rest = c.rest;
+  const Eigen::RowVector3d lo = c.rest_min, hi = c.rest_max;
+  const Motion& motion = c.presets[0].motion;
   ASSERT_EQ(motion.setup.handles, (std::vector<int>{0, 1, 2}));
-
-  std::vector<deform::Handle> handles;
-  for (int h : motion.setup.handles) handles.push_back({regions[static_cast<std::size_t>(h)]});
-  e2e::ShippedSolver solver{
-      deform::precompute_handles(deform::solver_sections(*cache_, deform::SolverKind::paper),
-                                 handles),
-      {}};
-  solver.state = deform::make_solve_state(solver.system);
-  std::vector<float> T = deform::identity_transforms(cache_->transform_count());
-  std::vector<float> X(static_cast<std::size_t>(cache_->vertex_count()) * 3);
+  std::vector<float> X(static_cast<std::size_t>(c.cache.vertex_count()) * 3);
   auto pose = [&]() -> Eigen::MatrixXd {
-    deform::blend_vertices(cache_->skin(), T, X);
+    deform::blend_vertices(c.cache.skin(), c.transforms, X);
     return Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-               X.data(), cache_->vertex_count(), 3)
+               X.data(), c.cache.vertex_count(), 3)
         .cast<double>();
   };
 
@@ -151,10 +152,10 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
     s.position.row(index(Joint::HandLeft)) += left_at(t);
     s.position.row(index(Joint::HandRight)) += right_at(t);
     for (int k = 0; k < kJointCount; ++k)
-      for (int c = 0; c < 3; ++c) s.position(k, c) += jitter(rng);
+      for (int a = 0; a < 3; ++a) s.position(k, a) += jitter(rng);
     s.timestamp_us = static_cast<std::uint64_t>(t * 1e6);
-    const Targets& targets = motion_step(motion, s, t);
-    solver.solve(targets, T);
+    scene::step(scene, s, t);
+    const Targets& targets = motion.state.targets;
     if (frame >= 10) {  // while moving: the targets track the truth within a few frames' lag
       const Eigen::RowVector3d want = rest.row(0) + expected(left_at(t));
       EXPECT_LT((targets.row(0) - want).norm(), 0.12) << "frame " << frame;
@@ -180,7 +181,7 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
 
   // The visitor leaves: about a second later the character is back at rest.
   Skeleton nobody;
-  for (int frame = 0; frame < 33; ++frame, t += dt) solver.solve(motion_step(motion, nobody, t), T);
+  for (int frame = 0; frame < 33; ++frame, t += dt) scene::step(scene, nobody, t);
   EXPECT_TRUE(motion.state.targets.isApprox(motion.setup.rest));
   Xp = pose();
   // The solver comes back from its warm start by iterating: every vertex within 0.5 % of the
@@ -193,72 +194,91 @@ TEST_F(EndToEnd, HandlesFollowTheirJointsThenTheCharacterRests) {
 }
 
 // The shipped cow with the paper's Pegasus preset (configs/): head <- left hand, tail <- right
-// hand (masked to x and y), feet <- feet, on a cache baked here from the build tree's samples.
+// hand (masked to x and y), feet <- feet, on a cache baked here from the build tree's samples;
+// with the default solver (arap) and the paper's.
 TEST(EndToEndShipped, CowPegasusFollowsTheHands) {
-  if (const std::string missing = e2e::shipped_samples_missing("cow"); !missing.empty())
+  if (const std::string missing = test::shipped_samples_missing("cow"); !missing.empty())
     MIMIC_WITHOUT_TEST_DATA() << missing;
-  const auto shipped = e2e::load_shipped_scene("cow", "pegasus", "cow-e2e");
-  auto& [character, preset, cache, mesh, regions, rest, lo, hi, motion, solver] = *shipped;
-  ASSERT_EQ(motion.setup.handles.size(), 6u);  // all six mapped
-  std::vector<float> T = deform::identity_transforms(cache.transform_count());
-  std::vector<float> X(static_cast<std::size_t>(cache.vertex_count()) * 3);
+  const test::ShippedCharacter shipped = test::bake_shipped("cow", {"pegasus"}, "motion/cow-e2e");
+  for (const deform::SolverKind kind : {deform::SolverKind::arap, deform::SolverKind::paper}) {
+    SCOPED_TRACE(std::string(deform::solver_name(kind)));
+    scene::SceneOptions options;
+    options.solver = kind;
+    std::vector<scene::CharacterScene> characters;
+    characters.push_back(scene::prepare_character(shipped.character, shipped.presets, options));
+    scene::Scene scene = scene::make_scene(std::move(characters));
+    const scene::CharacterScene& c = scene::current_character(scene);
+    const config::Character& character = c.character;
+    const std::vector<config::Region>& regions = c.regions;
+    const Targets& rest = c.rest;
+    const Eigen::RowVector3d lo = c.rest_min, hi = c.rest_max;
+    ASSERT_EQ(c.presets[0].motion.setup.handles.size(), 6u);  // all six mapped
+    std::vector<float> X(static_cast<std::size_t>(c.cache.vertex_count()) * 3);
 
-  // The expected model move of a camera move d: R^T diag(w) P (mask .* d) / u (retarget.hpp),
-  // not mirrored: P = diag(-1, 1, -1); w the view extent of the rest bbox; u = 1750 mm.
-  const Eigen::Matrix3d R = character.display.rotation;
-  Eigen::Vector3d vmin = Eigen::Vector3d::Constant(1e300), vmax = -vmin;
-  for (int c = 0; c < 8; ++c) {
-    const Eigen::Vector3d corner((c & 1) ? hi.x() : lo.x(), (c & 2) ? hi.y() : lo.y(),
-                                 (c & 4) ? hi.z() : lo.z());
-    vmin = vmin.cwiseMin(R * corner);
-    vmax = vmax.cwiseMax(R * corner);
-  }
-  Eigen::Vector3d w = vmax - vmin;
-  w.z() = 0.5 * (w.x() + w.y());
-  auto expected = [&](Eigen::Vector3d d) -> Eigen::RowVector3d {
-    d.z() = 0;  // the preset masks head and tail to "xy"
-    return (R.transpose() * w.asDiagonal() * Eigen::Vector3d(-d.x(), d.y(), -d.z()) / 1750.0)
-        .transpose();
-  };
-  const int head = character.handle_index("head"), tail = character.handle_index("tail");
+    // The expected model move of a camera move d: R^T diag(w) P (mask .* d) / u (retarget.hpp),
+    // not mirrored: P = diag(-1, 1, -1); w the view extent of the rest bbox; u = 1750 mm.
+    const Eigen::Matrix3d R = character.display.rotation;
+    Eigen::Vector3d vmin = Eigen::Vector3d::Constant(1e300), vmax = -vmin;
+    for (int k = 0; k < 8; ++k) {
+      const Eigen::Vector3d corner((k & 1) ? hi.x() : lo.x(), (k & 2) ? hi.y() : lo.y(),
+                                   (k & 4) ? hi.z() : lo.z());
+      vmin = vmin.cwiseMin(R * corner);
+      vmax = vmax.cwiseMax(R * corner);
+    }
+    Eigen::Vector3d w = vmax - vmin;
+    w.z() = 0.5 * (w.x() + w.y());
+    auto expected = [&](Eigen::Vector3d d) -> Eigen::RowVector3d {
+      d.z() = 0;  // the preset masks head and tail to "xy"
+      return (R.transpose() * w.asDiagonal() * Eigen::Vector3d(-d.x(), d.y(), -d.z()) / 1750.0)
+          .transpose();
+    };
+    const int head = character.handle_index("head"), tail = character.handle_index("tail");
 
-  std::mt19937 rng(11);
-  std::normal_distribution<double> jitter(0.0, 3.0);
-  double t = 0;
-  for (int frame = 0; frame < 60; ++frame, t += 1.0 / 30) {
-    Skeleton s = standing();
-    s.position.row(index(Joint::HandLeft)) += left_at(t);
-    s.position.row(index(Joint::HandRight)) += right_at(t);
-    for (int k = 0; k < kJointCount; ++k)
-      for (int c = 0; c < 3; ++c) s.position(k, c) += jitter(rng);
-    solver->solve(motion_step(motion, s, t), T);
+    std::mt19937 rng(11);
+    std::normal_distribution<double> jitter(0.0, 3.0);
+    double t = 0;
+    for (int frame = 0; frame < 60; ++frame, t += 1.0 / 30) {
+      Skeleton s = standing();
+      s.position.row(index(Joint::HandLeft)) += left_at(t);
+      s.position.row(index(Joint::HandRight)) += right_at(t);
+      for (int k = 0; k < kJointCount; ++k)
+        for (int a = 0; a < 3; ++a) s.position(k, a) += jitter(rng);
+      scene::step(scene, s, t);
+    }
+    deform::blend_vertices(c.cache.skin(), c.transforms, X);
+    const Eigen::MatrixXd Xp =
+        Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
+            X.data(), c.cache.vertex_count(), 3)
+            .cast<double>();
+    const double diagonal = (hi - lo).norm();
+    for (const auto& [h, truth] : {std::pair{head, kLeftMove}, std::pair{tail, kRightMove}}) {
+      const std::string& name = character.handles[static_cast<std::size_t>(h)].name;
+      const Eigen::RowVector3d want = expected(truth.transpose());
+      const Eigen::RowVector3d moved =
+          centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
+      ASSERT_GT(want.norm(), 0.03 * diagonal);  // a move worth measuring
+      ::testing::Test::RecordProperty(
+          std::string(deform::solver_name(kind)) + "_" + name + "_error",
+          std::to_string((moved - want).norm() / want.norm()));
+      EXPECT_LT((moved - want).norm(), 0.2 * want.norm())
+          << name << " moved " << moved << " for " << want;
+    }
+    for (const char* foot :
+         {"front_left_foot", "front_right_foot", "hind_left_foot", "hind_right_foot"}) {
+      const int h = character.handle_index(foot);
+      EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(),
+                0.02 * diagonal)
+          << foot << " follows a foot that stood still";
+    }
   }
-  deform::blend_vertices(cache.skin(), T, X);
-  const Eigen::MatrixXd Xp =
-      Eigen::Map<const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>>(
-          X.data(), cache.vertex_count(), 3)
-          .cast<double>();
-  const double diagonal = (hi - lo).norm();
-  for (const auto& [h, truth] : {std::pair{head, kLeftMove}, std::pair{tail, kRightMove}}) {
-    const Eigen::RowVector3d want = expected(truth.transpose());
-    const Eigen::RowVector3d moved =
-        centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h);
-    ASSERT_GT(want.norm(), 0.03 * diagonal);  // a move worth measuring
-    ::testing::Test::RecordProperty(character.handles[static_cast<std::size_t>(h)].name + "_error",
-                                    std::to_string((moved - want).norm() / want.norm()));
-    EXPECT_LT((moved - want).norm(), 0.2 * want.norm())
-        << character.handles[static_cast<std::size_t>(h)].name << " moved " << moved << " for "
-        << want;
-  }
-  for (const char* foot :
-       {"front_left_foot", "front_right_foot", "hind_left_foot", "hind_right_foot"}) {
-    const int h = character.handle_index(foot);
-    EXPECT_LT((centroid(Xp, regions[static_cast<std::size_t>(h)]) - rest.row(h)).norm(),
-              0.02 * diagonal)
-        << foot << " follows a foot that stood still";
-  }
-  fs::remove_all(character.cache.parent_path());
+  fs::remove_all(shipped.character.cache.parent_path());
 }
+
+INSTANTIATE_TEST_SUITE_P(BothSolvers, EndToEnd,
+                         ::testing::Values(deform::SolverKind::arap, deform::SolverKind::paper),
+                         [](const auto& param_info) {
+                           return std::string(deform::solver_name(param_info.param));
+                         });
 
 }  // namespace
 }  // namespace mimic::motion
