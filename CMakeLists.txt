@@ -20,8 +20,12 @@ list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchains/cmake)
 include(MimicOptions)
 include(MimicDependencies)
 
+# Modules, then the adapters that implement their interfaces, then the programs that link both.
 add_subdirectory(firmware)
 add_subdirectory(platform)
+if(MIMIC_HOST_TOOLS)
+  add_subdirectory(firmware/tools)
+endif()
 include(MimicSamples)
 if(MIMIC_BUILD_TESTS)
   enable_testing()

@@ -1,13 +1,14 @@
-# firmware/: the appliance's logic; no hardware header is included below this folder.
-# simulate is host-side (the Kinect simulator). Dependencies point one way: tools/app -> modules (capture, tracking, motion, deform, render) ->
-# geometry -> core. Each module folder holds one library named mimic_<folder>.
-set(MIMIC_FIRMWARE_MODULES core geometry deform capture simulate tracking motion config render scene
-    app)
-foreach(module IN LISTS MIMIC_FIRMWARE_MODULES)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
-if(MIMIC_HOST_TOOLS)
-  add_subdirectory(tools)
-endif()
+# firmware/: the appliance's logic, one library per module folder (mimic_<folder>); no hardware
+# header is included below this folder. Dependencies point one way (docs/architecture.md has the
+# table): modules -> geometry -> core here, then the adapters (platform/), then the programs
+# (firmware/tools, added from the top-level CMakeLists.txt after platform/).
+add_subdirectory(core)
+add_subdirectory(geometry)
+add_subdirectory(deform)
+add_subdirectory(capture)
+add_subdirectory(tracking)
+add_subdirectory(config)
+add_subdirectory(motion)
+add_subdirectory(render)
+add_subdirectory(scene)
+add_subdirectory(simulate)

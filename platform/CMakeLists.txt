@@ -1,6 +1,4 @@
-# platform/: adapters that touch the world, each behind an interface that firmware/ owns.
-foreach(adapter kinect display gpio system)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${adapter}/CMakeLists.txt)
-    add_subdirectory(${adapter})
-  endif()
-endforeach()
+# platform/: adapters that touch the world, each behind an interface that firmware/ owns. They
+# link the modules whose interfaces they implement; the programs link the adapters they use.
+add_subdirectory(kinect)
+add_subdirectory(display)

@@ -1,26 +1,23 @@
 # The host-side `mimic` tool. Each subcommand lives in cmd_<name>.cpp and defines
 #   void mimic::tools::register_<name>(CLI::App& app);
-# the list below is generated from the files present, so adding a command is adding a file.
-file(GLOB command_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cmd_*.cpp)
+# main.cpp registers the commands listed here, in this order (the order of `mimic --help`).
+set(MIMIC_COMMANDS bake bench check mesh record render sheet simulate track)
 set(command_list "")
-foreach(src IN LISTS command_sources)
-  get_filename_component(stem ${src} NAME_WE)
-  string(REGEX REPLACE "^cmd_" "" name ${stem})
+set(command_sources "")
+foreach(name IN LISTS MIMIC_COMMANDS)
   string(APPEND command_list "MIMIC_COMMAND(${name})\n")
+  list(APPEND command_sources cmd_${name}.cpp)
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/commands.inc CONTENT "${command_list}")
 
-file(GLOB tool_support CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/support_*.cpp)
-add_executable(mimic main.cpp ${command_sources} ${tool_support})
+add_executable(mimic main.cpp ${command_sources} support_canvas.cpp)
 target_include_directories(mimic PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-target_link_libraries(mimic PRIVATE mimic_warnings CLI11::CLI11 mimic_core PkgConfig::PNG)
-# Modules the commands use are linked when they exist (each helper's folder adds its library).
-foreach(lib mimic_geometry mimic_import mimic_deform_runtime mimic_deform_bake
-            mimic_deform_quality mimic_capture mimic_kinect mimic_simulate
-            mimic_tracking mimic_tracking_truth mimic_motion mimic_config mimic_render
-            mimic_scene mimic_display)
-  if(TARGET ${lib})
-    target_link_libraries(mimic PRIVATE ${lib})
-  endif()
-endforeach()
+# What the commands use: bake (deform_bake, import), bench (deform_quality), check (config, the
+# cache loader), mesh (import), record (capture, the Kinect adapter), render (scene, the offscreen
+# display), sheet (config, libpng through support_canvas), simulate (simulate), track (tracking,
+# its truth reader, render's PNG writer).
+target_link_libraries(mimic PRIVATE mimic_warnings CLI11::CLI11 PkgConfig::PNG
+  mimic_core mimic_geometry mimic_import mimic_deform_runtime mimic_deform_bake
+  mimic_deform_quality mimic_capture mimic_simulate mimic_tracking mimic_tracking_truth
+  mimic_config mimic_motion mimic_render mimic_scene mimic_display mimic_kinect)
 install(TARGETS mimic RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

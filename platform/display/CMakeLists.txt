@@ -4,7 +4,3 @@ mimic_add_library(mimic_display
   SOURCES egl_context.cpp offscreen_surface.cpp kms_surface.cpp
   DEPS mimic_render mimic_core PkgConfig::EGL PkgConfig::GLES PkgConfig::GBM PkgConfig::DRM
        fmt::fmt)
-# platform/ is configured after firmware/tools: hand the adapter to the tool from here.
-if(TARGET mimic)
-  target_link_libraries(mimic PRIVATE mimic_display)
-endif()

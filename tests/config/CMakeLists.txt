@@ -10,7 +10,8 @@ mimic_add_test(test_config
   SOURCES config_errors_test.cpp handle_regions_test.cpp
   DEPS mimic_config mimic_config_test_support fmt::fmt)
 
-if(TARGET mimic)
+# The tool's tests: a host build (the cross builds make no host tools).
+if(MIMIC_HOST_TOOLS)
   mimic_add_test(test_check_tool
     SOURCES check_tool_test.cpp
     DEPS mimic_config_test_support mimic_geometry fmt::fmt
@@ -19,13 +20,12 @@ if(TARGET mimic)
   mimic_add_test(test_check_shipped
     SOURCES check_shipped_test.cpp
     DEPS mimic_config_test_support fmt::fmt
-    LABELS slow)  # (inside if(TARGET mimic): a host build)
+    LABELS slow)
   add_dependencies(test_check_shipped mimic)
-  if(TARGET mimic_render)  # its PNG reader reads the sheet back
-    mimic_add_test(test_sheet_tool
-      SOURCES sheet_tool_test.cpp
-      DEPS mimic_config_test_support mimic_render Eigen3::Eigen
-      LABELS host)
-    add_dependencies(test_sheet_tool mimic)
-  endif()
+  # mimic_render's PNG reader reads the sheet back.
+  mimic_add_test(test_sheet_tool
+    SOURCES sheet_tool_test.cpp
+    DEPS mimic_config_test_support mimic_render Eigen3::Eigen
+    LABELS host)
+  add_dependencies(test_sheet_tool mimic)
 endif()

@@ -10,7 +10,7 @@ add_executable(test_kinect kinect_fakenect_test.cpp)
 target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture mimic_simulate mimic_geometry GTest::gtest
   GTest::gtest_main GTest::gmock mimic_warnings)
 # The simulated dumps need man.off; `mimic record` runs as the installer would run it.
-if(TARGET mimic)
+if(MIMIC_HOST_TOOLS)
   add_dependencies(test_kinect mimic)
 endif()
 target_include_directories(test_kinect PRIVATE ${PROJECT_SOURCE_DIR})

@@ -21,7 +21,7 @@ target_compile_definitions(render_test PRIVATE
   RENDER_ERROR_CHILD="$<TARGET_FILE:render_error_child>")
 
 # `mimic render` run as a user runs it: argument and truth.csv errors, a baked truth sequence.
-if(TARGET mimic)
+if(MIMIC_HOST_TOOLS)
   mimic_add_test(cmd_render_test
     SOURCES cmd_render_test.cpp
     DEPS mimic_render fmt::fmt

@@ -8,7 +8,7 @@ mimic_add_test(test_tracking_allocation
   SOURCES allocation_test.cpp
   DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
 # `mimic track` run as an installer runs it, on a short recording it simulates first.
-if(TARGET mimic)
+if(MIMIC_HOST_TOOLS)
   mimic_add_test(track_tool_test
     SOURCES track_tool_test.cpp
     DEPS mimic_capture mimic_core fmt::fmt

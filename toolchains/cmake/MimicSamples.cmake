@@ -10,7 +10,7 @@ add_custom_command(
   COMMENT "Fetching the sample meshes (libcgal-demo)"
   VERBATIM)
 set(samples_outputs ${MIMIC_SAMPLES_OUT}/meshes/.fetched)
-if(TARGET mimic)
+if(MIMIC_HOST_TOOLS)
   add_custom_command(
     OUTPUT ${MIMIC_SAMPLES_OUT}/meshes/armadillo-fine.off
     COMMAND mimic mesh subdivide ${MIMIC_SAMPLES_OUT}/meshes/armadillo.off
