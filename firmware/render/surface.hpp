@@ -17,8 +17,9 @@ struct FrameTarget {
   int height = 0;
 };
 
-// The output went away in a way the surface cannot recover from by itself (its GLES context can
-// no longer be made current, the display device disappeared). The message says which and why.
+// The surface can never draw again (its GLES context is lost or can no longer be made current,
+// the display device disappeared): the caller destroys the renderer and the surface and makes new
+// ones. The message says which and why. An unplugged monitor is not this (begin_frame).
 class SurfaceLost : public Error {
  public:
   using Error::Error;
@@ -28,11 +29,19 @@ class Surface {
  public:
   virtual ~Surface() = default;
   // Makes the surface's GLES 3 context current on the calling thread and returns the target of
-  // the next frame. nullopt: nothing to draw on right now (a monitor unplugged; the surface
-  // keeps probing and comes back by itself). Throws SurfaceLost when the output is gone for good.
+  // the next frame. What the caller sees, and nothing else:
+  //   a target     draw into it, then present();
+  //   nullopt      nothing to draw on right now: no monitor (unplugged, not plugged in yet, or
+  //                plugged back and not usable yet). Returns at once, without waiting for a
+  //                vertical blank: the caller paces its own loop. The surface keeps probing by
+  //                itself (about once a second) and a later begin_frame returns a target again;
+  //                the GLES context and every object made in it survive. An unplugged monitor is
+  //                always this, never an exception;
+  //   SurfaceLost  the surface can never draw again (see SurfaceLost).
   virtual std::optional<FrameTarget> begin_frame() = 0;
   // Shows the frame drawn since begin_frame: a page flip on the next vertical blank, or for an
-  // offscreen surface, finishing the GLES work so the pixels can be read back.
+  // offscreen surface, finishing the GLES work so the pixels can be read back. Throws nothing: a
+  // monitor lost while showing makes the next begin_frame return nullopt.
   virtual void present() = 0;
   // For log lines and errors: "offscreen 1280x720 (EGL surfaceless)", "HDMI-A-1 1920x1080@60".
   virtual std::string describe() const = 0;

@@ -50,6 +50,20 @@ std::string egl_failure(const std::string& what) {
   return fmt::format("{} ({})", what, egl_error_name(eglGetError()));
 }
 
+bool extension_listed(const char* list, std::string_view name) {
+  if (list == nullptr || name.empty()) return false;
+  const std::string_view all(list);
+  for (std::size_t at = all.find(name); at != std::string_view::npos; at = all.find(name, at + 1)) {
+    const std::size_t end = at + name.size();
+    if ((at == 0 || all[at - 1] == ' ') && (end == all.size() || all[end] == ' ')) return true;
+  }
+  return false;
+}
+
+bool has_extension(EGLDisplay display, std::string_view name) {
+  return extension_listed(eglQueryString(display, EGL_EXTENSIONS), name);
+}
+
 void initialize_display(EGLDisplay display, const std::string& platform) {
   if (display == EGL_NO_DISPLAY)
     throw error_at(platform, egl_failure("no EGL display for this platform"));

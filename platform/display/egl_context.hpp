@@ -2,6 +2,7 @@
 // The EGL part shared by both display platforms (offscreen and GBM/KMS): error names, and a
 // GLES 3.0 context made on an initialized display. Internal to platform/display.
 #include <string>
+#include <string_view>
 
 #include <EGL/egl.h>
 #include <EGL/eglext.h>
@@ -12,6 +13,12 @@ namespace mimic::display {
 std::string egl_error_name(EGLint code);
 // "what failed (EGL_BAD_...)" for the last EGL error of this thread.
 std::string egl_failure(const std::string& what);
+
+// Whether `name` is one of the space-separated names of `list` (an EGL extension string; null:
+// none). A whole name: "EGL_KHR_image" is not found in "EGL_KHR_image_base".
+bool extension_listed(const char* list, std::string_view name);
+// Whether `display` (initialized) offers the display extension `name`.
+bool has_extension(EGLDisplay display, std::string_view name);
 
 // Initializes `display`; throws mimic::Error naming `platform` when EGL cannot.
 void initialize_display(EGLDisplay display, const std::string& platform);

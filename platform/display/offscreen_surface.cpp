@@ -45,17 +45,6 @@ EGLDisplay open_headless_display() {
   throw error_at(kWhere, "no EGL display or device: " + reasons);
 }
 
-bool has_extension(EGLDisplay display, std::string_view name) {
-  const char* list = eglQueryString(display, EGL_EXTENSIONS);
-  if (list == nullptr) return false;
-  std::string_view all(list);
-  for (std::size_t at = all.find(name); at != std::string_view::npos; at = all.find(name, at + 1)) {
-    const std::size_t end = at + name.size();
-    if ((at == 0 || all[at - 1] == ' ') && (end == all.size() || all[end] == ' ')) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 struct OffscreenSurface::State {
