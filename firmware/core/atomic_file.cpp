@@ -43,18 +43,19 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
   const std::filesystem::path dir = path.parent_path();
   std::string tmpl = (dir.empty() ? std::filesystem::path(".") : dir).string() + "/." +
                      path.filename().string() + ".tmp-XXXXXX";
-  const int fd = ::mkstemp(tmpl.data());
+  int fd = ::mkstemp(tmpl.data());
   if (fd < 0) throw error_at(path.string(), "cannot create a temporary file: " + errno_text());
   try {
     fill(fd);
     if (::fsync(fd) != 0) throw error_at(path.string(), "fsync failed: " + errno_text());
     ::fchmod(fd, 0644);
-    if (::close(fd) != 0) {
-      ::unlink(tmpl.c_str());
-      throw error_at(path.string(), "close failed: " + errno_text());
-    }
+    // close() releases the descriptor even when it fails (Linux): never close it a second time,
+    // another thread may own that number by then.
+    const int closed = ::close(fd);
+    fd = -1;
+    if (closed != 0) throw error_at(path.string(), "close failed: " + errno_text());
   } catch (...) {
-    ::close(fd);
+    if (fd >= 0) ::close(fd);
     ::unlink(tmpl.c_str());
     throw;
   }

@@ -6,3 +6,6 @@ target_link_libraries(huge_pages_child PRIVATE mimic_core mimic_warnings)
 target_include_directories(huge_pages_child PRIVATE ${PROJECT_SOURCE_DIR})
 add_dependencies(test_core huge_pages_child)
 target_compile_definitions(test_core PRIVATE HUGE_PAGES_CHILD="$<TARGET_FILE:huge_pages_child>")
+# write_file_atomic with a failing close(): a binary of its own, as it wraps close() for the
+# whole process.
+mimic_add_test(test_atomic_file_close SOURCES atomic_file_close_test.cpp DEPS mimic_core)
