@@ -1,4 +1,4 @@
-// The one TOML reader of mimic (toml++ is compiled here only: 5-6 s per translation unit).
+// The one TOML reader of mimic (toml++ is compiled here only: it is slow to compile).
 #include "firmware/config/config.hpp"
 
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 // The installer's configuration: characters, mapping presets and the appliance, as plain structs,
 // and the one reader that fills them from TOML (config.cpp is the only translation unit that sees
-// toml++: it costs 5-6 s of compile per unit).
+// toml++: it is slow to compile).
 //
 // Files (configs/ holds the samples; docs in configs/README.md):
 //   appliance  mimic.toml: [display] [kinect] [logging] [buttons] and [[character]] in button

@@ -4,16 +4,16 @@
 //
 // The bake of a 100k-vertex character touches some hundred megabytes once or twice (the sparse
 // factor, the Lanczos basis, the solvers' dense accumulators). Each fresh 4 KB page costs a page
-// fault, and on the VMs and laptops the installer uses those faults were a fifth of the bake's
-// time. glibc backs its heap with transparent huge pages (madvise) when the tunable
+// fault, and on the VMs and laptops the installer uses those faults were a large part of the
+// bake's time. glibc backs its heap with transparent huge pages (madvise) when the tunable
 // glibc.malloc.hugetlb=1 is set; and by default it gives every block over a few megabytes back to
-// the kernel when it is freed, so the next phase faults the same amount in again (34k page faults
-// in a 104k bake; with the heap kept, 1k, and the bake a fifth faster). Tunables are read only when
-// a process starts. So a host tool calls this first thing in main(): it sets the tunables (huge
-// pages, mmap threshold 32 MB, no trimming, one arena) and restarts the same program once (exec
-// of /proc/self/exe, same arguments). It does nothing when glibc.malloc.hugetlb is already set,
-// when MIMIC_NO_HUGE_PAGES is set, under a sanitizer (which brings its own allocator), or when the
-// restart cannot happen (then the program simply goes on as it is).
+// the kernel when it is freed, so the next phase faults the same amount in again (bench_bake and
+// docs/architecture.md have the figures). Tunables are read only when a process starts. So a host
+// tool calls this first thing in main(): it sets the tunables (huge pages, mmap threshold 32 MB, no
+// trimming, one arena) and restarts the same program once (exec of /proc/self/exe, same arguments).
+// It does nothing when glibc.malloc.hugetlb is already set, when MIMIC_NO_HUGE_PAGES is set, under
+// a sanitizer (which brings its own allocator), or when the restart cannot happen (then the program
+// simply goes on as it is).
 //
 // Not for the daemon: its frame loop allocates nothing, and systemd sets its environment.
 namespace mimic {

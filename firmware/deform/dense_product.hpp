@@ -2,8 +2,8 @@
 // The one dense product of the reduced solvers' frame, out = A b with b of three columns (the
 // local step's S = P r and the transforms R = M1 r): a kernel that reads each row of A once and
 // keeps three accumulators per row in SIMD registers (two rows at a time, so each chunk of b is
-// loaded once for both). Eigen's lazy product computes one dot product at a time; with this kernel
-// a paper-solver frame went from 324 to 214 us (bench_solver BM_Solve, 26k armadillo).
+// loaded once for both). Eigen's lazy product computes one dot product at a time, which made it
+// the frame's largest cost (bench_solver's BM_Solve measures the frame).
 #include <Eigen/Core>
 
 namespace mimic::deform {

@@ -110,8 +110,7 @@ Eigenfields eigenfields(const Eigen::SparseMatrix<double>& L, const Eigen::Spars
   const int asked = static_cast<int>(std::min<Eigen::Index>(n - 1, wanted + 4));
   // Lanczos basis size: Spectra wants more than 2 asked; every restart then sweeps the basis
   // (#V by ncv) a few times per operation, which at 104k vertices costs as much as the solve, so
-  // a few above the minimum is fastest (40 took 56 operations and 0.85 s there, 34 took 46 and
-  // 0.64 s, 27 took 42 and 0.65 s).
+  // a few above the minimum is fastest (bench_bake; docs/architecture.md has the sizes tried).
   const int ncv = static_cast<int>(std::min<Eigen::Index>(n, 2 * asked + 8));
   Spectra::SymGEigsShiftSolver<ShiftInvertLdlt, DiagonalProduct, Spectra::GEigsMode::ShiftInvert>
       solver(op, bop, asked, ncv, sigma);
