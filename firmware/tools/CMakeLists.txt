@@ -1,7 +1,7 @@
 # The host-side `mimic` tool. Each subcommand lives in cmd_<name>.cpp and defines
 #   void mimic::tools::register_<name>(CLI::App& app);
 # main.cpp registers the commands listed here, in this order (the order of `mimic --help`).
-set(MIMIC_COMMANDS bake bench check mesh record render sheet simulate track)
+set(MIMIC_COMMANDS bake bench check frames mesh record render sheet simulate track)
 set(command_list "")
 set(command_sources "")
 foreach(name IN LISTS MIMIC_COMMANDS)
