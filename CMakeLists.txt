@@ -12,6 +12,7 @@ endif()
 
 option(MIMIC_WERROR "Treat warnings as errors" OFF)
 option(MIMIC_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+option(MIMIC_SANITIZE_THREAD "Build with ThreadSanitizer (the threaded tests: label threaded)" OFF)
 option(MIMIC_HOST_TOOLS "Build host-only parts (assimp import, the mimic tool)" ON)
 option(MIMIC_BUILD_TESTS "Build tests" ON)
 option(MIMIC_BUILD_BENCHMARKS "Build Google Benchmark suites" ON)

@@ -8,7 +8,7 @@
 namespace mimic {
 
 void restart_with_huge_page_heap(char** argv) {
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   (void)argv;
 #else
   if (!argv || !argv[0] || std::getenv("MIMIC_NO_HUGE_PAGES")) return;

@@ -32,7 +32,7 @@ std::string run(const std::string& environment) {
 
 TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
   const std::string out = run("env -u GLIBC_TUNABLES -u MIMIC_NO_HUGE_PAGES");
-#if defined(__SANITIZE_ADDRESS__)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
   EXPECT_THAT(out, HasSubstr("tunables=(unset)"));  // the sanitizer's allocator: no restart
 #else
   if (kEmulated) {
@@ -48,7 +48,7 @@ TEST(HugePages, RestartsOnceWithTheTunableAndTheSameArguments) {
 
 TEST(HugePages, KeepsOtherTunablesAndCanBeTurnedOff) {
   if (kEmulated) GTEST_SKIP() << "no restart under qemu-user (see the first test)";
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   EXPECT_THAT(
       run("env -u MIMIC_NO_HUGE_PAGES GLIBC_TUNABLES=glibc.malloc.check=0"),
       HasSubstr(std::string("tunables=glibc.malloc.check=0:") + mimic::kHeapTunables + "\n"));
@@ -57,7 +57,7 @@ TEST(HugePages, KeepsOtherTunablesAndCanBeTurnedOff) {
 #endif
   const std::string off = run("env -u GLIBC_TUNABLES MIMIC_NO_HUGE_PAGES=1");
   EXPECT_THAT(off, AllOf(HasSubstr("tunables=(unset)"), Not(HasSubstr("hugetlb"))));
-#if !defined(__SANITIZE_ADDRESS__)
+#if !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
   EXPECT_THAT(off, AllOf(HasSubstr("mmapped="),
                          Not(HasSubstr("mmapped=0\n"))));  // glibc's default: mmapped
 #endif

@@ -20,6 +20,11 @@ target_compile_definitions(test_kinect PRIVATE
   MIMIC_SAMPLES_DIR="${MIMIC_SAMPLES_DIR}"
   MIMIC_FAKENECT_LIBRARY_DIR="${fakenect_dir}"
   MIMIC_REQUIRE_TEST_DATA=$<BOOL:${MIMIC_REQUIRE_TEST_DATA}>)
-gtest_discover_tests(test_kinect DISCOVERY_TIMEOUT 60
-  PROPERTIES LABELS "host" TIMEOUT 120
-  ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir}")
+gtest_discover_tests(test_kinect DISCOVERY_TIMEOUT 60 TEST_LIST kinect_tests
+  PROPERTIES TIMEOUT 120 ENVIRONMENT "LD_LIBRARY_PATH=${fakenect_dir}")
+# Labels: host (it runs the mimic tool) and threaded (the adapter's event thread: the tsan preset
+# runs these). gtest_discover_tests splits a list given as PROPERTIES, so the labels are set by a
+# script ctest reads after the discovered tests.
+file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/kinect_labels.cmake
+  "if(kinect_tests)\n  set_tests_properties(\${kinect_tests} PROPERTIES LABELS \"host;threaded\")\nendif()\n")
+set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_CURRENT_BINARY_DIR}/kinect_labels.cmake)

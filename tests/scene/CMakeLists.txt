@@ -14,7 +14,7 @@ mimic_add_test(test_scene
   DEPS mimic_scene mimic_scene_test_support)
 
 # The sanitizers replace the allocator themselves: the counting one would fight theirs.
-if(NOT MIMIC_SANITIZE)
+if(NOT MIMIC_SANITIZE AND NOT MIMIC_SANITIZE_THREAD)
   mimic_add_test(test_frame_allocations
     SOURCES frame_allocation_test.cpp
     DEPS mimic_scene mimic_scene_test_support)

@@ -8,9 +8,16 @@ if(MIMIC_WERROR)
   target_compile_options(mimic_warnings INTERFACE -Werror)
 endif()
 
+if(MIMIC_SANITIZE AND MIMIC_SANITIZE_THREAD)
+  message(FATAL_ERROR "MIMIC_SANITIZE (ASan) and MIMIC_SANITIZE_THREAD (TSan) exclude each other")
+endif()
 if(MIMIC_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
+endif()
+if(MIMIC_SANITIZE_THREAD)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
 endif()
 
 # mimic_add_library(NAME SOURCES... [DEPS targets...]): a firmware/platform module library.
