@@ -199,12 +199,4 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> blend_matrix(const geometry::TriMes
   return W;
 }
 
-std::vector<float> identity_transforms(int transform_count) {
-  const std::size_t count = to_size(transform_count);
-  std::vector<float> T(count * kTransformFloats, 0.0f);
-  for (std::size_t t = 0; t < count; ++t)
-    for (std::size_t r = 0; r < 3; ++r) T[t * kTransformFloats + r * 4 + r] = 1.0f;
-  return T;
-}
-
 }  // namespace mimic::deform

@@ -9,6 +9,7 @@
 
 #include "firmware/core/index.hpp"
 #include "firmware/deform/bake.hpp"
+#include "firmware/deform/geodesic.hpp"
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/quality.hpp"
 #include "firmware/deform/solver_data.hpp"
