@@ -4,10 +4,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <string>
+
+#include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
 
@@ -88,6 +91,46 @@ std::string read_file(const std::filesystem::path& path) {
   while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
     text.append(chunk, static_cast<std::size_t>(in.gcount()));
   if (in.bad()) throw error_at(path.string(), "read failed");
+  return text;
+}
+
+std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  // O_NONBLOCK: a FIFO put in the file's place would block open() until a writer came.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
+  if (fd < 0) throw error_at(path.string(), "cannot open for reading: " + errno_text());
+  struct FdCloser {
+    int fd;
+    ~FdCloser() { ::close(fd); }
+  } closer{fd};
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) throw error_at(path.string(), "cannot stat: " + errno_text());
+  if (!S_ISREG(st.st_mode))
+    throw error_at(path.string(), "not a regular file (a directory, FIFO, socket or device)");
+  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  if (size > max_bytes)
+    throw error_at(path.string(),
+                   fmt::format("{} bytes, more than the {} this input may have", size, max_bytes));
+  const std::uintmax_t cap = max_bytes < UINTMAX_MAX ? max_bytes + 1 : max_bytes;
+  std::string text;
+  text.resize(static_cast<std::size_t>(size));
+  std::size_t used = 0;
+  while (true) {
+    // Past the size fstat gave, the file grew: read on, a byte past the limit at most.
+    if (used == text.size())
+      text.resize(static_cast<std::size_t>(
+          std::min<std::uintmax_t>(cap, std::max<std::uintmax_t>(2 * text.size(), 4096))));
+    const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw error_at(path.string(), "read failed: " + errno_text());
+    }
+    if (n == 0) break;
+    used += static_cast<std::size_t>(n);
+    if (used > max_bytes)
+      throw error_at(path.string(),
+                     fmt::format("more than the {} bytes this input may have", max_bytes));
+  }
+  text.resize(used);
   return text;
 }
 

@@ -2,6 +2,7 @@
 // Files written so that a reader never sees half of one: write to a temporary file beside the
 // target, fsync it, rename it over the target, fsync the directory.
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <span>
@@ -20,5 +21,10 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
 
 // Reads a whole file; throws mimic::Error naming it when it cannot.
 std::string read_file(const std::filesystem::path& path);
+
+// Reads a whole input file that must be a regular file (not a FIFO, device, socket or directory:
+// those could block or never end) of at most max_bytes, reading no more than that even when the
+// file grows meanwhile. Throws mimic::Error naming the path and what was wrong.
+std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes);
 
 }  // namespace mimic
