@@ -12,6 +12,10 @@ using capture::kDepthPixels;
 using capture::kDepthWidth;
 
 namespace {
+
+using FloatVertices = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
+constexpr auto kPixels = static_cast<std::size_t>(kDepthPixels);
+
 // |cos| of the angle between a triangle's normal and the ray to its centroid.
 float incidence_cosine(const Eigen::Vector3f& A, const Eigen::Vector3f& B,
                        const Eigen::Vector3f& C) {
@@ -20,29 +24,30 @@ float incidence_cosine(const Eigen::Vector3f& A, const Eigen::Vector3f& B,
   const float denom = nrm.norm() * ray.norm();
   return denom > 0 ? std::abs(nrm.dot(ray)) / denom : 0.0f;
 }
-}  // namespace
 
-void DepthImage::clear() {
-  z.assign(kDepthPixels, 0.0f);
-  cosine.assign(kDepthPixels, 0.0f);
-}
-
-void draw_triangles(const capture::Intrinsics& K,
-                    const Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>& P,
-                    const geometry::Faces& F, DepthImage& image, bool with_cosine) {
+// The rasterizer, compiled once per set of outputs so a view that asks for fewer pays nothing for
+// the rest.
+template <bool kCosine, bool kPerson, bool kVertex>
+void rasterize(const capture::Intrinsics& K, const FloatVertices& P, const geometry::Faces& F,
+               DepthImage& image, std::uint8_t person_id) {
   constexpr float kNear = 100.0f;  // mm: nothing closer is drawn (no clipping needed for a sensor)
-  // Per vertex: its pixel position (su, sv) and inverse depth iz (0: too near to draw), #P each.
-  Eigen::VectorXf su(P.rows()), sv(P.rows()), iz(P.rows());
-  for (Eigen::Index i = 0; i < P.rows(); ++i) {
-    const float z = P(i, 2);
+  const auto n = static_cast<std::size_t>(P.rows());
+  std::vector<float> su(n), sv(n), iz(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto r = static_cast<Eigen::Index>(i);
+    const float z = P(r, 2);
     iz[i] = z > kNear ? 1.0f / z : 0.0f;
-    su[i] = static_cast<float>(K.cx - K.fx * P(i, 0) * iz[i]);
-    sv[i] = static_cast<float>(K.cy - K.fy * P(i, 1) * iz[i]);
+    su[i] = static_cast<float>(K.cx - K.fx * double{P(r, 0)} * double{iz[i]});
+    sv[i] = static_cast<float>(K.cy - K.fy * double{P(r, 1)} * double{iz[i]});
   }
   float* zb = image.z.data();
-  float* cb = image.cosine.data();
+  float* cb = kCosine ? image.cosine.data() : nullptr;
+  std::uint8_t* pb = kPerson ? image.person.data() : nullptr;
+  std::int32_t* vb = kVertex ? image.vertex.data() : nullptr;
   for (Eigen::Index f = 0; f < F.rows(); ++f) {
-    const int a = F(f, 0), b = F(f, 1), c = F(f, 2);
+    const int ia = F(f, 0), ib = F(f, 1), ic = F(f, 2);
+    const auto a = static_cast<std::size_t>(ia), b = static_cast<std::size_t>(ib),
+               c = static_cast<std::size_t>(ic);
     if (iz[a] == 0 || iz[b] == 0 || iz[c] == 0) continue;
     const float x0 = su[a], y0 = sv[a], x1 = su[b], y1 = sv[b], x2 = su[c], y2 = sv[c];
     const float area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
@@ -58,7 +63,7 @@ void draw_triangles(const capture::Intrinsics& K,
     const float inv_area = 1.0f / area;
     for (int v = v_lo; v <= v_hi; ++v) {
       for (int u = u_lo; u <= u_hi; ++u) {
-        const float px = static_cast<float>(u), py = static_cast<float>(v);
+        const auto px = static_cast<float>(u), py = static_cast<float>(v);
         const float w0 = ((x1 - px) * (y2 - py) - (x2 - px) * (y1 - py)) * inv_area;
         const float w1 = ((x2 - px) * (y0 - py) - (x0 - px) * (y2 - py)) * inv_area;
         const float w2 = 1.0f - w0 - w1;
@@ -66,23 +71,54 @@ void draw_triangles(const capture::Intrinsics& K,
         const float inv = w0 * iz[a] + w1 * iz[b] + w2 * iz[c];
         if (inv <= 0) continue;
         const float z = 1.0f / inv;
-        const int i = v * kDepthWidth + u;
+        const auto i = static_cast<std::size_t>(v * kDepthWidth + u);
         if (zb[i] == 0 || z < zb[i]) {
           zb[i] = z;
-          if (with_cosine) {
-            if (cosine < 0) cosine = incidence_cosine(P.row(a), P.row(b), P.row(c));
+          if constexpr (kCosine) {
+            if (cosine < 0) cosine = incidence_cosine(P.row(ia), P.row(ib), P.row(ic));
             cb[i] = cosine;
           }
+          if constexpr (kPerson) pb[i] = person_id;
+          if constexpr (kVertex) vb[i] = w0 >= w1 ? (w0 >= w2 ? ia : ic) : (w1 >= w2 ? ib : ic);
         }
       }
     }
   }
 }
 
+}  // namespace
+
+void DepthImage::clear(bool with_vertex) {
+  z.assign(kPixels, 0.0f);
+  cosine.assign(kPixels, 0.0f);
+  person.assign(kPixels, kNoPerson);
+  if (with_vertex)
+    vertex.assign(kPixels, -1);
+  else
+    vertex.clear();
+}
+
+void draw_triangles(const capture::Intrinsics& K, const FloatVertices& P, const geometry::Faces& F,
+                    DepthImage& image, const DrawLabels& l) {
+  if (l.vertex)
+    rasterize<true, true, true>(K, P, F, image, l.person_id);
+  else if (l.person)
+    rasterize<true, true, false>(K, P, F, image, l.person_id);
+  else if (l.cosine)
+    rasterize<true, false, false>(K, P, F, image, kNoPerson);
+  else
+    rasterize<false, false, false>(K, P, F, image, kNoPerson);
+}
+
+void draw_triangles(const capture::Intrinsics& K, const FloatVertices& P, const geometry::Faces& F,
+                    DepthImage& image, bool with_cosine) {
+  DrawLabels labels;
+  labels.cosine = with_cosine;
+  draw_triangles(K, P, F, image, labels);
+}
+
 void draw_plane(const capture::Intrinsics& K, const Eigen::Vector3d& n, double d, DepthImage& image,
                 bool with_cosine) {
-  float* zb = image.z.data();
-  float* cb = image.cosine.data();
   for (int v = 0; v < kDepthHeight; ++v) {
     for (int u = 0; u < kDepthWidth; ++u) {
       // The ray through (u, v) is t * ((cx - u)/fx, (cy - v)/fy, 1); its depth is t.
@@ -91,11 +127,11 @@ void draw_plane(const capture::Intrinsics& K, const Eigen::Vector3d& n, double d
       if (std::abs(nd) < 1e-12) continue;
       const double t = d / nd;
       if (t <= 100.0) continue;
-      const int i = v * kDepthWidth + u;
+      const auto i = static_cast<std::size_t>(v * kDepthWidth + u);
       const auto z = static_cast<float>(t);
-      if (zb[i] == 0 || z < zb[i]) {
-        zb[i] = z;
-        if (with_cosine) cb[i] = static_cast<float>(std::abs(nd) / ray.norm());
+      if (image.z[i] == 0 || z < image.z[i]) {
+        image.z[i] = z;
+        if (with_cosine) image.cosine[i] = static_cast<float>(std::abs(nd) / ray.norm());
       }
     }
   }

@@ -3,15 +3,16 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <map>
 #include <random>
+#include <tuple>
 
 #include <fmt/format.h>
 
 #include "firmware/capture/fakenect_dump.hpp"
-#include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
-#include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
+#include "firmware/simulate/truth_csv.hpp"
 
 namespace mimic::simulate {
 namespace {
@@ -19,19 +20,31 @@ namespace {
 using Vec3 = Eigen::Vector3d;
 using FloatVertices = Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor>;
 using capture::kDepthHeight;
-using capture::kDepthPixels;
 using capture::kDepthWidth;
 
 constexpr std::uint32_t kTicksPerFrame = 2000000;  // 60 MHz / 30 Hz
-Vec3 row(const KinectJoints& J, Joint j) {
-  return J.row(index(j)).transpose();
+// The walk cycle blends in between these speeds over the floor (mm/s): below, a person shuffles or
+// turns on the spot; above, they walk.
+constexpr double kWalkFrom = 150, kWalkFull = 600;
+
+double smoothstep(double s) {
+  s = std::clamp(s, 0.0, 1.0);
+  return s * s * (3 - 2 * s);
 }
 
-void add_box(const Vec3& lo, const Vec3& hi, std::vector<Vec3>& V,
-             std::vector<Eigen::Vector3i>& F) {
+double lowest_foot(const KinectJoints& J) {
+  return std::min({J(index(Joint::FootLeft), 1), J(index(Joint::FootRight), 1),
+                   J(index(Joint::AnkleLeft), 1), J(index(Joint::AnkleRight), 1)});
+}
+
+// A box's 8 corners (turned by R about `pivot`) and its 12 triangles.
+void add_box(const Vec3& lo, const Vec3& hi, const Eigen::Matrix3d& R, const Vec3& pivot,
+             std::vector<Vec3>& V, std::vector<Eigen::Vector3i>& F) {
   const int base = static_cast<int>(V.size());
   for (int k = 0; k < 8; ++k)
-    V.emplace_back(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(), k & 4 ? hi.z() : lo.z());
+    V.push_back(pivot + R * (Vec3(k & 1 ? hi.x() : lo.x(), k & 2 ? hi.y() : lo.y(),
+                                  k & 4 ? hi.z() : lo.z()) -
+                             pivot));
   static const int quads[6][4] = {{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
                                   {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}};
   for (const auto& q : quads) {
@@ -42,144 +55,184 @@ void add_box(const Vec3& lo, const Vec3& hi, std::vector<Vec3>& V,
 
 }  // namespace
 
-KinectSimulator::KinectSimulator(const BvhClip& clip, const geometry::TriMesh& body,
-                                 const SceneOptions& o)
-    : clip_(clip), options_(o), mapping_(map_to_kinect(clip)) {
+struct KinectSimulator::Person {
+  PersonSpec spec;
+  std::shared_ptr<const BodyRig> rig;
+  BodyMeasures body;
+  std::optional<ClipMotion> clip;
+  std::optional<SampledMotion> sampled;
+};
+
+SceneSpec single_visitor_scene(std::shared_ptr<const BvhClip> clip,
+                               std::shared_ptr<const geometry::TriMesh> body,
+                               const SceneOptions& o) {
   if (!(o.distance_m >= 0.5 && o.distance_m <= 8))
-    throw error_at("--distance", "expected 0.5 .. 8 m");
-  if (!(o.camera_height_m >= 0.1 && o.camera_height_m <= 3))
-    throw error_at("--camera-height", "expected 0.1 .. 3 m");
-  if (!(std::abs(o.tilt_deg) <= 30))
-    throw error_at("--tilt", "the Kinect's motor tilts -27 .. 27 degrees; expected -30 .. 30");
-  BodyOptions bo;
-  bo.height_mm = o.height_m * 1000;
-  bo.girth = o.girth;
-  rig_ = rig_body(body, bo);
-  frames_ = static_cast<int>(std::floor(clip.duration() * kSimulatedFps)) + 1;
+    throw error_at("--distance", fmt::format("{} m is outside 0.5 .. 8 m", o.distance_m));
+  SceneSpec s;
+  s.camera.height_m = o.camera_height_m;
+  s.camera.tilt_deg = o.tilt_deg;
+  s.room.clutter = o.clutter;
+  s.room.seed = o.seed;
+  s.room.distance_m = o.distance_m;
+  s.noise = o.noise;
+  s.noise_seed = o.seed;
+  s.frames = static_cast<int>(std::floor(clip->duration() * kSimulatedFps)) + 1;
+  PersonSpec p;
+  p.body = std::move(body);
+  p.body_name = "body";
+  p.body_options.height_mm = o.height_m * 1000;
+  p.body_options.girth = o.girth;
+  p.clip = std::move(clip);
+  p.path = {Waypoint{0, 0, o.distance_m, o.yaw_deg}};
+  s.people.push_back(std::move(p));
+  return s;
+}
 
-  // BVH -> world. Up: the rest pose's hips-to-head direction, snapped to an axis.
-  const KinectJoints rest = kinect_joints(mapping_, bvh_rest_pose(clip));
-  const Vec3 up_vec = row(rest, Joint::Head) - row(rest, Joint::HipCenter);
-  int up_axis = 1;
-  up_vec.cwiseAbs().maxCoeff(&up_axis);
-  const double up_sign = up_vec[up_axis] >= 0 ? 1 : -1;
-  Eigen::Matrix3d to_y_up = Eigen::Matrix3d::Identity();
-  if (up_axis != 1 || up_sign < 0)
-    to_y_up = Eigen::Quaterniond::FromTwoVectors(up_sign * Vec3::Unit(up_axis), Vec3::UnitY())
-                  .toRotationMatrix();
-  // Scale: the rig's and the clip's head-to-ankle spans at rest.
-  const auto span = [](const KinectJoints& J, const Eigen::Matrix3d& R) {
-    const double ankles = 0.5 * (R * row(J, Joint::AnkleLeft) + R * row(J, Joint::AnkleRight)).y();
-    return (R * row(J, Joint::Head)).y() - ankles;
-  };
-  const double bvh_span = span(rest, to_y_up);
-  if (!(bvh_span > 0))
-    throw Error(clip.path.string() + ": the rest pose's head is not above its ankles");
-  scale_ = span(rig_.joints, Eigen::Matrix3d::Identity()) / bvh_span;
-  // Facing at the first frame: turn the clip so the person faces the camera (-z), then by yaw.
-  const KinectJoints first = kinect_joints(mapping_, bvh_pose(clip, 0));
-  Vec3 left = to_y_up * (row(first, Joint::HipLeft) - row(first, Joint::HipRight));
-  left.y() = 0;
-  if (left.norm() < 1e-9) left = Vec3::UnitX();
-  const Vec3 facing = left.normalized().cross(Vec3::UnitY());  // left x up... facing = left x up
-  const double yaw = o.yaw_deg * M_PI / 180;
-  const Vec3 want(-std::sin(yaw), 0, -std::cos(yaw));
-  const double angle = std::atan2(facing.cross(want).y(), facing.dot(want));
-  bvh_rotation_ = Eigen::AngleAxisd(angle, Vec3::UnitY()).toRotationMatrix() * to_y_up;
-  // Place: the first frame's hips at (0, ., distance); the clip's lowest foot on the rig's foot
-  // height.
-  const Vec3 hips = scale_ * (bvh_rotation_ * row(first, Joint::HipCenter));
-  double lowest = 1e300;
-  for (Joint j : {Joint::FootLeft, Joint::FootRight, Joint::AnkleLeft, Joint::AnkleRight})
-    lowest = std::min(lowest, scale_ * (bvh_rotation_ * row(first, j)).y());
-  const double rig_low =
-      std::min({rig_.joints(index(Joint::FootLeft), 1), rig_.joints(index(Joint::FootRight), 1),
-                rig_.joints(index(Joint::AnkleLeft), 1), rig_.joints(index(Joint::AnkleRight), 1)});
-  bvh_translation_ = Vec3(-hips.x(), rig_low - lowest, o.distance_m * 1000 - hips.z());
+KinectSimulator::KinectSimulator(const BvhClip& clip, const geometry::TriMesh& body,
+                                 const SceneOptions& options)
+    : KinectSimulator(single_visitor_scene(std::make_shared<const BvhClip>(clip),
+                                           std::make_shared<const geometry::TriMesh>(body),
+                                           options)) {}
 
-  // World -> camera: rows are the camera axes in world coordinates.
-  const double t = o.tilt_deg * M_PI / 180;
-  world_to_camera_.row(0) = Vec3(1, 0, 0).transpose();
-  world_to_camera_.row(1) = Vec3(0, std::cos(t), -std::sin(t)).transpose();
-  world_to_camera_.row(2) = Vec3(0, std::sin(t), std::cos(t)).transpose();
-  camera_position_ = Vec3(0, o.camera_height_m * 1000, 0);
+KinectSimulator::~KinectSimulator() = default;
 
-  if (o.clutter) {
-    std::mt19937_64 rng(o.seed * 7919 + 17);
-    std::uniform_real_distribution<double> U(0, 1);
-    const double D = o.distance_m * 1000;
-    const double side = U(rng) < 0.5 ? 1 : -1;
-    // A box and a stack beside the person, a chair on the other side, a wall behind.
-    const double bx = side * (700 + 400 * U(rng)), bz = D + 300 + 700 * U(rng),
-                 bs = 350 + 250 * U(rng);
-    boxes_.push_back({Vec3(bx - bs / 2, 0, bz - bs / 2), Vec3(bx + bs / 2, bs, bz + bs / 2)});
-    boxes_.push_back(
-        {Vec3(bx - bs / 3, bs, bz - bs / 3), Vec3(bx + bs / 3, bs + 2 * bs / 3, bz + bs / 3)});
-    const double cx = -side * (700 + 400 * U(rng)), cz = D + 200 + 600 * U(rng);
-    const double w = 450, leg = 40, seat = 450;
-    boxes_.push_back({Vec3(cx - w / 2, seat - 50, cz - w / 2), Vec3(cx + w / 2, seat, cz + w / 2)});
-    for (int k = 0; k < 4; ++k) {
-      const double lx = cx + (k & 1 ? w / 2 - leg : -w / 2),
-                   lz = cz + (k & 2 ? w / 2 - leg : -w / 2);
-      boxes_.push_back({Vec3(lx, 0, lz), Vec3(lx + leg, seat - 50, lz + leg)});
+KinectSimulator::KinectSimulator(const SceneSpec& scene) : scene_(scene) {
+  validate_scene(scene_);
+  // World -> camera: tilted up by `tilt` about x, then turned by `roll` about the optical axis.
+  const double t = scene_.camera.tilt_deg * M_PI / 180, r = scene_.camera.roll_deg * M_PI / 180;
+  const Vec3 x1(1, 0, 0), y1(0, std::cos(t), -std::sin(t)), z1(0, std::sin(t), std::cos(t));
+  world_to_camera_.row(0) = (std::cos(r) * x1 + std::sin(r) * y1).transpose();
+  world_to_camera_.row(1) = (-std::sin(r) * x1 + std::cos(r) * y1).transpose();
+  world_to_camera_.row(2) = z1.transpose();
+  camera_position_ = Vec3(0, scene_.camera.height_m * 1000, 0);
+
+  // Rigs, shared by people of one mesh, height and girth.
+  std::map<std::tuple<const geometry::TriMesh*, double, double>, std::shared_ptr<const BodyRig>>
+      rigs;
+  const double duration = scene_.frames / kSimulatedFps;
+  for (std::size_t k = 0; k < scene_.people.size(); ++k) {
+    const PersonSpec& spec = scene_.people[k];
+    auto person = std::make_unique<Person>();
+    person->spec = spec;
+    const auto key =
+        std::make_tuple(spec.body.get(), spec.body_options.height_mm, spec.body_options.girth);
+    auto& rig = rigs[key];
+    try {
+      if (!rig) rig = std::make_shared<const BodyRig>(rig_body(*spec.body, spec.body_options));
+      person->rig = rig;
+      person->body = measure_body(*rig);
+      if (spec.clip)
+        person->clip.emplace(spec.clip, person->body, spec.clip_options);
+      else
+        person->sampled.emplace(person->body, spec.sampler, duration + 1);
+    } catch (const Error& e) {
+      throw Error(fmt::format("person {} ({}): {}", k, spec.body_name, e.what()));
     }
-    boxes_.push_back(
-        {Vec3(cx - w / 2, seat, cz + w / 2 - leg), Vec3(cx + w / 2, seat + 500, cz + w / 2)});
-    wall_ = true;
-    wall_z_ = D + 1000 + 700 * U(rng);
+    people_.push_back(std::move(person));
   }
-  std::vector<Vec3> cv;
-  std::vector<Eigen::Vector3i> cf;
-  for (const Box& b : boxes_) add_box(b.lo, b.hi, cv, cf);
-  clutter_V_.resize(static_cast<Eigen::Index>(cv.size()), 3);
-  for (Eigen::Index k = 0; k < clutter_V_.rows(); ++k)
-    clutter_V_.row(k) = to_camera(cv[to_size(k)]).cast<float>().transpose();
-  clutter_F_.resize(static_cast<Eigen::Index>(cf.size()), 3);
-  for (Eigen::Index k = 0; k < clutter_F_.rows(); ++k)
-    clutter_F_.row(k) = cf[to_size(k)].transpose();
-
-  // A visitor stays in front of the kiosk: the clip's travel over the floor (CMU's subjects jump
-  // and walk metres across the room) is taken out, keeping the sway and steps of the last second
-  // either side. drift_[k] is the moving average (2 s window) of the hips' floor position at frame
-  // k less its value at frame 0.
-  std::vector<Vec3> travel(to_size(frames_));
-  for (int k = 0; k < frames_; ++k) {
-    Vec3& on_floor = travel[to_size(k)];
-    on_floor = row(placed(k / kSimulatedFps), Joint::HipCenter);
-    on_floor.y() = 0;
-  }
-  const int half = static_cast<int>(kSimulatedFps);
-  drift_.assign(to_size(frames_), Vec3::Zero());
-  for (int k = 0; k < frames_; ++k) {
-    Vec3 sum = Vec3::Zero();
-    int n = 0;
-    for (int j = std::max(0, k - half); j <= std::min(frames_ - 1, k + half); ++j)
-      sum += travel[to_size(j)], ++n;
-    drift_[to_size(k)] = sum / n;
-  }
-  const Vec3 start = drift_[0];
-  for (Vec3& d : drift_) d -= start;
-
+  build_room();
   // The static scene (floor, wall, clutter) seen from the camera and the projector, once.
   render_static(0.0, static_camera_, true);
-  if (options_.noise) render_static(kProjectorOffsetMm, static_projector_, false);
+  if (scene_.noise) render_static(kProjectorOffsetMm, static_projector_, false);
+}
+
+void KinectSimulator::build_room() {
+  const RoomSpec& room = scene_.room;
+  if (!room.clutter) return;
+  // The layout of the one-visitor simulator (same seed, same room): a box and a stack beside the
+  // visitor's place, a chair on the other side, a wall behind; then turned by the room's yaw.
+  std::mt19937_64 rng(room.seed * 7919 + 17);
+  std::uniform_real_distribution<double> U(0, 1);
+  const double D = room.distance_m * 1000;
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(room.yaw_deg * M_PI / 180, Vec3::UnitY()).toRotationMatrix();
+  const Vec3 pivot(0, 0, D);
+  struct Box {
+    Vec3 lo, hi;
+  };
+  std::vector<Box> boxes;
+  const double side = U(rng) < 0.5 ? 1 : -1;
+  const double bx = side * (700 + 400 * U(rng)), bz = D + 300 + 700 * U(rng),
+               bs = 350 + 250 * U(rng);
+  boxes.push_back({Vec3(bx - bs / 2, 0, bz - bs / 2), Vec3(bx + bs / 2, bs, bz + bs / 2)});
+  boxes.push_back(
+      {Vec3(bx - bs / 3, bs, bz - bs / 3), Vec3(bx + bs / 3, bs + 2 * bs / 3, bz + bs / 3)});
+  const double cx = -side * (700 + 400 * U(rng)), cz = D + 200 + 600 * U(rng);
+  const double w = 450, leg = 40, seat = 450;
+  boxes.push_back({Vec3(cx - w / 2, seat - 50, cz - w / 2), Vec3(cx + w / 2, seat, cz + w / 2)});
+  for (int k = 0; k < 4; ++k) {
+    const double lx = cx + (k & 1 ? w / 2 - leg : -w / 2), lz = cz + (k & 2 ? w / 2 - leg : -w / 2);
+    boxes.push_back({Vec3(lx, 0, lz), Vec3(lx + leg, seat - 50, lz + leg)});
+  }
+  boxes.push_back(
+      {Vec3(cx - w / 2, seat, cz + w / 2 - leg), Vec3(cx + w / 2, seat + 500, cz + w / 2)});
+  const double wall_z = D + 1000 + 700 * U(rng);
+  const Vec3 wall_n = R * Vec3::UnitZ();
+  wall_ = Eigen::Vector4d(wall_n.x(), wall_n.y(), wall_n.z(),
+                          wall_n.dot(pivot + R * (Vec3(0, 0, wall_z) - pivot)));
+  std::vector<Vec3> cv;
+  std::vector<Eigen::Vector3i> cf;
+  for (const Box& b : boxes) add_box(b.lo, b.hi, R, pivot, cv, cf);
+  clutter_V_.resize(static_cast<Eigen::Index>(cv.size()), 3);
+  for (std::size_t k = 0; k < cv.size(); ++k)
+    clutter_V_.row(static_cast<Eigen::Index>(k)) = to_camera(cv[k]).cast<float>().transpose();
+  clutter_F_.resize(static_cast<Eigen::Index>(cf.size()), 3);
+  for (std::size_t k = 0; k < cf.size(); ++k)
+    clutter_F_.row(static_cast<Eigen::Index>(k)) = cf[k].transpose();
 }
 
 Vec3 KinectSimulator::to_camera(const Vec3& world) const {
   return world_to_camera_ * (world - camera_position_);
 }
 
-KinectJoints KinectSimulator::placed(double seconds) const {
-  const KinectJoints J = kinect_joints(mapping_, bvh_pose(clip_, seconds));
-  KinectJoints W;
-  for (int j = 0; j < kJointCount; ++j)
-    W.row(j) = (scale_ * (bvh_rotation_ * Vec3(J.row(j))) + bvh_translation_).transpose();
-  return W;
+capture::AccelSample KinectSimulator::accel() const {
+  // The accelerometer reads the specific force, 1 g up, in camera axes (sensor_model.hpp).
+  const Vec3 up = world_to_camera_ * Vec3::UnitY() * capture::kAccelCountsPerG;
+  capture::AccelSample a;
+  a.ax = static_cast<std::int16_t>(std::lround(up.x()));
+  a.ay = static_cast<std::int16_t>(std::lround(up.y()));
+  a.az = static_cast<std::int16_t>(std::lround(up.z()));
+  a.tilt_half_degrees = static_cast<std::int8_t>(std::lround(2.0 * scene_.camera.tilt_deg));
+  return a;
 }
 
-KinectJoints KinectSimulator::targets_at(int k) const {
-  KinectJoints W = placed(k / kSimulatedFps);
-  W.rowwise() -= drift_[to_size(std::clamp(k, 0, frames_ - 1))].transpose();
+const BodyRig& KinectSimulator::rig(int person) const {
+  if (person < 0 || person >= person_count())
+    throw Error(fmt::format("person {}: the scene has {} people", person, person_count()));
+  return *people_[static_cast<std::size_t>(person)]->rig;
+}
+
+bool KinectSimulator::present(int person, int k) const {
+  const PersonSpec& s = people_[static_cast<std::size_t>(person)]->spec;
+  const double t = k / kSimulatedFps;
+  return t >= s.enter_s - 1e-9 && t < s.leave_s - 1e-9;
+}
+
+KinectJoints KinectSimulator::world_targets(const Person& p, double seconds) const {
+  const double motion_time = seconds - p.spec.enter_s;
+  KinectJoints local = p.clip ? p.clip->at(motion_time) : p.sampled->at(motion_time);
+  const PathPoint where = path_at(p.spec.path, seconds);
+  if (p.spec.walk) {
+    const double w =
+        smoothstep((path_speed(p.spec.path, seconds) - kWalkFrom) / (kWalkFull - kWalkFrom));
+    if (w > 0) {
+      // Stepping backwards runs the cycle backwards.
+      const Eigen::Vector2d moved = path_at(p.spec.path, seconds + 0.1).floor_mm -
+                                    path_at(p.spec.path, seconds - 0.1).floor_mm;
+      const Eigen::Vector2d facing(-std::sin(where.yaw_rad), -std::cos(where.yaw_rad));
+      const double direction = moved.dot(facing) < 0 ? -1.0 : 1.0;
+      const KinectJoints walking = pose_joints(
+          p.body, walk_targets(p.body, direction * where.walked_mm / stride_length(p.body)));
+      local = (1 - w) * local + w * walking;
+    }
+  }
+  // Local (facing +z) -> world: facing the sensor (-z) at yaw 0, turned left by yaw.
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(where.yaw_rad + M_PI, Vec3::UnitY()).toRotationMatrix();
+  const Vec3 at(where.floor_mm.x(), 0, where.floor_mm.y());
+  KinectJoints W;
+  for (int j = 0; j < kJointCount; ++j)
+    W.row(j) = (R * Vec3(local.row(j).transpose()) + at).transpose();
   return W;
 }
 
@@ -190,76 +243,114 @@ void KinectSimulator::render_static(double eye_x, DepthImage& image, bool with_c
     const FloatVertices c = clutter_V_.rowwise() - shift;
     draw_triangles(K_, c, clutter_F_, image, with_cosine);
   }
-  // Planes n . p = d in this view: the floor (world y = 0) and the wall (world z = wall_z_).
+  // Planes n . p = d in this view: the floor (world y = 0) and the wall.
   const Vec3 eye(eye_x, 0, 0);
-  const Vec3 floor_n = world_to_camera_ * Vec3::UnitY();
-  const Vec3 floor_p = to_camera(Vec3::Zero()) - eye;
-  draw_plane(K_, floor_n, floor_n.dot(floor_p), image, with_cosine);
-  if (wall_) {
-    const Vec3 wall_n = world_to_camera_ * Vec3::UnitZ();
-    const Vec3 wall_p = to_camera(Vec3(0, 0, wall_z_)) - eye;
-    draw_plane(K_, wall_n, wall_n.dot(wall_p), image, with_cosine);
-  }
-}
-
-void KinectSimulator::render_body(const FloatVertices& body, double eye_x, const DepthImage& scene,
-                                  DepthImage& image, bool with_cosine) {
-  image = scene;
-  const Eigen::RowVector3f shift(static_cast<float>(eye_x), 0, 0);
-  shifted_ = body.rowwise() - shift;
-  draw_triangles(K_, shifted_, rig_.F, image, with_cosine);
-}
-
-void KinectSimulator::render(int k, SimulatedFrame& out) {
-  const KinectJoints targets = targets_at(k);
-  RigPose pose = pose_rig(rig_, targets);
-  // The rig's legs are not the clip's: stand the posed body where the clip's feet are (hanging it
-  // from the hips would leave it floating or sunk into the floor).
-  const auto lowest = [](const KinectJoints& J) {
-    return std::min({J(index(Joint::FootLeft), 1), J(index(Joint::FootRight), 1),
-                     J(index(Joint::AnkleLeft), 1), J(index(Joint::AnkleRight), 1)});
+  const auto plane = [&](const Vec3& n_world, double d_world) {
+    // A world point p with n . p = d sits at q = W (p - c) - eye in this view.
+    const Vec3 n = world_to_camera_ * n_world;
+    const double d = d_world - n_world.dot(camera_position_) - n.dot(eye);
+    draw_plane(K_, n, d, image, with_cosine);
   };
-  pose.joints.col(1).array() += lowest(targets) - lowest(pose.joints);
-  skin(rig_, pose, posed_);
-  FloatVertices body(posed_.rows(), 3);
-  for (Eigen::Index i = 0; i < posed_.rows(); ++i)
-    body.row(i) = to_camera(Vec3(posed_.row(i))).cast<float>().transpose();
-  for (int j = 0; j < kJointCount; ++j)
-    out.truth.row(j) = to_camera(Vec3(pose.joints.row(j))).transpose();
-  render_body(body, 0.0, static_camera_, camera_, true);
-  if (options_.noise) render_body(body, kProjectorOffsetMm, static_projector_, projector_, false);
-  sense_depth(K_, camera_, projector_, options_.noise,
-              options_.seed * std::uint64_t{1000003} + static_cast<std::uint64_t>(k), sensor_,
+  plane(Vec3::UnitY(), 0);
+  if (wall_) plane(wall_->head<3>(), (*wall_)(3));
+}
+
+void KinectSimulator::render(int k, SimulatedFrame& out, FrameLabels* labels) {
+  const double seconds = k / kSimulatedFps;
+  const bool want_vertex = labels != nullptr;
+  camera_.z = static_camera_.z;
+  camera_.cosine = static_camera_.cosine;
+  camera_.person = static_camera_.person;
+  if (want_vertex)
+    camera_.vertex.assign(static_camera_.z.size(), -1);
+  else
+    camera_.vertex.clear();
+  if (scene_.noise) projector_.z = static_projector_.z;
+  out.people.clear();
+  out.truth.setZero();
+  for (std::size_t i = 0; i < people_.size(); ++i) {
+    const int id = static_cast<int>(i);
+    if (!present(id, k)) continue;
+    const Person& p = *people_[i];
+    const KinectJoints targets = world_targets(p, seconds);
+    RigPose pose = pose_rig(*p.rig, targets);
+    // The rig's legs are not the motion's: stand the posed body where the motion's feet are
+    // (hanging it from the hips would leave it floating or sunk into the floor).
+    pose.joints.col(1).array() += lowest_foot(targets) - lowest_foot(pose.joints);
+    skin(*p.rig, pose, posed_);
+    body_.resize(posed_.rows(), 3);
+    for (Eigen::Index v = 0; v < posed_.rows(); ++v)
+      body_.row(v) = to_camera(Vec3(posed_.row(v).transpose())).cast<float>().transpose();
+    PersonTruth truth;
+    truth.person = id;
+    for (int j = 0; j < kJointCount; ++j)
+      truth.joints.row(j) = to_camera(Vec3(pose.joints.row(j).transpose())).transpose();
+    out.people.push_back(truth);
+    DrawLabels l;
+    l.person = true;
+    l.person_id = static_cast<std::uint8_t>(id);
+    l.vertex = want_vertex;
+    draw_triangles(K_, body_, p.rig->F, camera_, l);
+    if (scene_.noise) {
+      shifted_ = body_.rowwise() - Eigen::RowVector3f(static_cast<float>(kProjectorOffsetMm), 0, 0);
+      draw_triangles(K_, shifted_, p.rig->F, projector_, false);
+    }
+  }
+  // In view and visible: in the image, in range, and (visible) this person's body at the pixel.
+  for (PersonTruth& truth : out.people) {
+    truth.in_view = true;
+    for (int j = 0; j < kJointCount; ++j) {
+      const Vec3 p = truth.joints.row(j).transpose();
+      const Eigen::Vector2d uv = capture::project(K_, p);
+      const long u = std::lround(uv.x()), v = std::lround(uv.y());
+      const bool inside = p.z() >= capture::kMinRangeMm && p.z() <= capture::kMaxRangeMm &&
+                          u >= 0 && u < kDepthWidth && v >= 0 && v < kDepthHeight;
+      truth.in_view = truth.in_view && inside;
+      truth.visible[static_cast<std::size_t>(j)] =
+          inside && camera_.person[static_cast<std::size_t>(v * kDepthWidth + u)] == truth.person;
+    }
+    if (truth.person == 0) out.truth = truth.joints;
+  }
+  sense_depth(K_, camera_, projector_, scene_.noise,
+              scene_.noise_seed * std::uint64_t{1000003} + static_cast<std::uint64_t>(k), sensor_,
               out.raw);
+  if (labels) {
+    labels->person = camera_.person;
+    labels->vertex = camera_.vertex;
+  }
 }
 
 int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int frames,
                      bool overwrite) {
+  if (frames < 0) throw error_at("--frames", fmt::format("{}: expected a count >= 0", frames));
   const int n = frames > 0 ? frames : sim.frame_count();
   capture::DumpWriter writer(out, overwrite);
-  std::string csv = "frame,timestamp";
-  for (const auto& name : kJointNames) csv += fmt::format(",{0}_x,{0}_y,{0}_z", name);
-  csv += '\n';
   const double wall0 = 1700000000.0;
   const std::uint32_t tick0 = 1000000;
   const capture::AccelSample accel = sim.accel();
+  std::vector<TruthRow> rows;
   SimulatedFrame f;
   for (int k = 0; k < n; ++k) {
-    // Clips shorter than the frames asked for hold their last pose.
-    sim.render(std::min(k, sim.frame_count() - 1), f);
+    sim.render(k, f);
     const double wall = wall0 + k / kSimulatedFps;
     const std::uint32_t ticks = tick0 + kTicksPerFrame * static_cast<std::uint32_t>(k);
     writer.add_accel(wall, ticks, accel);
     writer.add_depth(wall, ticks, f.raw);
-    csv += fmt::format("{},{}", k, ticks);
-    for (int j = 0; j < kJointCount; ++j)
-      csv += fmt::format(",{:.1f},{:.1f},{:.1f}", f.truth(j, 0), f.truth(j, 1), f.truth(j, 2));
-    csv += '\n';
+    for (const PersonTruth& p : f.people) {
+      TruthRow row;
+      row.frame = k;
+      row.timestamp = ticks;
+      row.person = p.person;
+      row.in_view = p.in_view;
+      row.joints = p.joints;
+      row.visible = p.visible;
+      rows.push_back(row);
+    }
     if (k % 30 == 29) writer.flush();
   }
   writer.finish();
-  write_file_atomic(out / "truth.csv", csv);
-  log::info("simulate: {} frames into {}", n, out.string());
+  write_truth_csv(out / "truth.csv", rows);
+  log::info("simulate: {} frames, {} people into {}", n, sim.person_count(), out.string());
   return n;
 }
 

@@ -7,14 +7,11 @@
 // frame's 20 joints go the way they will in mimicd: the joint filter (Eq. 4), the preset's mapping
 // (Eq. 5-7), the reduced solver (Eq. 8-9), X = W R on the GPU; one PNG a frame,
 // DIR/frame_NNNNN.png.
-#include <charconv>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
 #include <optional>
 #include <string>
-#include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
@@ -22,7 +19,6 @@
 
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
-#include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/core/skeleton.hpp"
@@ -34,13 +30,12 @@
 #include "firmware/render/image.hpp"
 #include "firmware/render/png.hpp"
 #include "firmware/render/renderer.hpp"
+#include "firmware/simulate/scene.hpp"
+#include "firmware/simulate/truth_csv.hpp"
 #include "platform/display/offscreen_surface.hpp"
 
 namespace mimic::tools {
 namespace {
-
-// truth.csv is written at the simulator's rate (firmware/simulate, kSimulatedFps).
-constexpr double kTruthFps = 30.0;
 
 struct RenderArgs {
   std::string character;
@@ -72,100 +67,22 @@ Size parse_size(const std::string& text) {
 }
 
 // ---- truth.csv ------------------------------------------------------------------------------
-// Header: frame,timestamp,HipCenter_x,HipCenter_y,HipCenter_z,...,FootRight_z (the SDK's joint
-// order, core/skeleton.hpp); then per frame: the frame number, the device timestamp and the 20
-// joints in camera millimetres.
+// The visitor's (person 0's) joints frame by frame from the simulator's truth.csv (read and
+// checked by firmware/simulate/truth_csv.hpp); frames without the visitor go as a lost user.
 
 struct TruthFrame {
   int frame = 0;
   Skeleton skeleton;
 };
 
-std::vector<std::string_view> split(std::string_view line) {
-  std::vector<std::string_view> fields;
-  for (std::size_t start = 0;;) {
-    const std::size_t comma = line.find(',', start);
-    fields.push_back(line.substr(start, comma - start));
-    if (comma == std::string_view::npos) break;
-    start = comma + 1;
-  }
-  return fields;
-}
-
-std::string truth_header() {
-  std::string header = "frame,timestamp";
-  for (const auto& name : kJointNames) header += fmt::format(",{0}_x,{0}_y,{0}_z", name);
-  return header;
-}
-
-template <typename T>
-bool parse_number(std::string_view text, T& value) {
-  while (!text.empty() && text.front() == ' ') text.remove_prefix(1);
-  while (!text.empty() && (text.back() == ' ' || text.back() == '\r')) text.remove_suffix(1);
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  return ec == std::errc() && end == text.data() + text.size() && !text.empty();
-}
-
 std::vector<TruthFrame> read_truth(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
-  const std::string expected_header = truth_header();
-  constexpr std::size_t kColumns = 2 + 3 * kJointCount;
+  const std::vector<simulate::TruthRow> rows = simulate::read_truth_csv(path);
+  if (rows.empty()) throw error_at(path.string(), "the header is there but no row follows");
+  const std::vector<Skeleton> skeletons = simulate::truth_skeletons(
+      rows, 0, simulate::truth_frame_count(rows), simulate::kSimulatedFps);
   std::vector<TruthFrame> frames;
-  int line_number = 0;
-  for (std::size_t start = 0; start < text.size();) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    std::string_view line(text.data() + start, end - start);
-    start = end + 1;
-    ++line_number;
-    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
-    const std::string where = fmt::format("{}:{}", path.string(), line_number);
-    if (line_number == 1) {
-      if (line != expected_header)
-        throw error_at(where, fmt::format("expected the header of `mimic simulate`'s truth.csv: "
-                                          "'frame,timestamp,HipCenter_x,...,FootRight_z' "
-                                          "({} columns), found '{}'",
-                                          kColumns, line.substr(0, 60)));
-      continue;
-    }
-    if (line.empty()) continue;
-    const std::vector<std::string_view> fields = split(line);
-    if (fields.size() != kColumns)
-      throw error_at(where, fmt::format("expected {} comma-separated values (frame, timestamp, "
-                                        "20 joints x y z in mm), found {}",
-                                        kColumns, fields.size()));
-    TruthFrame f;
-    std::uint64_t timestamp = 0;
-    if (!parse_number(fields[0], f.frame) || f.frame < 0)
-      throw error_at(where + ": frame",
-                     fmt::format("expected a frame number >= 0, found '{}'", fields[0]));
-    if (!frames.empty() && f.frame <= frames.back().frame)
-      throw error_at(where + ": frame", fmt::format("frame {} does not follow frame {}: frames "
-                                                    "must increase",
-                                                    f.frame, frames.back().frame));
-    if (!parse_number(fields[1], timestamp))
-      throw error_at(where + ": timestamp", fmt::format("expected an unsigned device timestamp, "
-                                                        "found '{}'",
-                                                        fields[1]));
-    f.skeleton.timestamp_us = static_cast<std::uint64_t>(std::llround(f.frame * 1e6 / kTruthFps));
-    f.skeleton.tracked = true;
-    for (int j = 0; j < kJointCount; ++j) {
-      for (int c = 0; c < 3; ++c) {
-        const std::string_view field = fields[static_cast<std::size_t>(2 + 3 * j + c)];
-        double value = 0;
-        if (!parse_number(field, value) || !std::isfinite(value) || std::abs(value) > 1e5)
-          throw error_at(
-              where + ": " + fmt::format("{}_{}", kJointNames[j], "xyz"[c]),
-              fmt::format("expected a coordinate in mm (|value| <= 100000), found '{}'", field));
-        f.skeleton.position(j, c) = value;
-      }
-      f.skeleton.state[static_cast<std::size_t>(j)] = JointState::Tracked;
-      f.skeleton.confidence[static_cast<std::size_t>(j)] = 1.0f;
-    }
-    frames.push_back(f);
-  }
-  if (line_number == 0) throw error_at(path.string(), "empty file: expected truth.csv's header");
-  if (frames.empty()) throw error_at(path.string(), "the header is there but no frame follows");
+  for (std::size_t k = 0; k < skeletons.size(); ++k)
+    frames.push_back(TruthFrame{static_cast<int>(k), skeletons[k]});
   return frames;
 }
 

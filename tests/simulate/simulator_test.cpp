@@ -238,18 +238,20 @@ TEST_F(DumpTest, WritesAFakenectDumpPacedAt30HzWithTiltAndTruth) {
     EXPECT_NEAR(depth[k]->wallclock - depth[k - 1]->wallclock, 1 / 30.0, 1e-5);
     EXPECT_EQ(depth[k]->timestamp - depth[k - 1]->timestamp, 2000000u);
   }
-  // truth.csv: a header and one line a frame: frame, timestamp, 20 x 3 coordinates.
+  // truth.csv (version 2): a header and one line a frame for the one visitor, who is in view:
+  // frame, timestamp, person 0, in_view 1, 20 x 3 coordinates, visibility.
   std::istringstream csv(read_file(dir_ / "truth.csv"));
   std::string line;
   std::getline(csv, line);
   EXPECT_THAT(line,
-              ::testing::StartsWith("frame,timestamp,HipCenter_x,HipCenter_y,HipCenter_z,Spine_x"));
-  EXPECT_THAT(line, ::testing::EndsWith("FootRight_x,FootRight_y,FootRight_z"));
+              ::testing::StartsWith(
+                  "frame,timestamp,person,in_view,HipCenter_x,HipCenter_y,HipCenter_z,Spine_x"));
+  EXPECT_THAT(line, ::testing::EndsWith("FootRight_x,FootRight_y,FootRight_z,visible"));
   int rows = 0;
   while (std::getline(csv, line)) {
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 61) << line;
-    EXPECT_THAT(
-        line, ::testing::StartsWith(fmt::format("{},{},", rows, depth[to_size(rows)]->timestamp)));
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 64) << line;
+    EXPECT_THAT(line, ::testing::StartsWith(
+                          fmt::format("{},{},0,1,", rows, depth[to_size(rows)]->timestamp)));
     ++rows;
   }
   EXPECT_EQ(rows, 12);
