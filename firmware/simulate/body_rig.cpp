@@ -88,8 +88,49 @@ std::vector<std::vector<int>> vertex_neighbours(Eigen::Index vertex_count,
   return adjacent;
 }
 
+// A body made of parts (eyes, teeth, a head or hands modelled apart) is joined where its parts
+// come closest: each component other than the largest gets an edge from its vertex nearest to the
+// rest of the body, so surface distances reach every vertex.
+void join_components(const Vertices& V, std::vector<std::vector<int>>& adjacent) {
+  const auto n = adjacent.size();
+  std::vector<int> component(n, -1);
+  std::vector<std::vector<int>> members;
+  for (std::size_t start = 0; start < n; ++start) {
+    if (component[start] >= 0) continue;
+    const int c = static_cast<int>(members.size());
+    members.emplace_back();
+    std::vector<int> stack = {static_cast<int>(start)};
+    component[start] = c;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      members.back().push_back(i);
+      for (const int j : adjacent[to_size(i)])
+        if (component[to_size(j)] < 0) component[to_size(j)] = c, stack.push_back(j);
+    }
+  }
+  if (members.size() < 2) return;
+  std::size_t largest = 0;
+  for (std::size_t c = 1; c < members.size(); ++c)
+    if (members[c].size() > members[largest].size()) largest = c;
+  for (std::size_t c = 0; c < members.size(); ++c) {
+    if (c == largest) continue;
+    double best = 1e300;
+    int a = -1, b = -1;
+    for (const int i : members[c])
+      for (std::size_t j = 0; j < n; ++j) {
+        if (component[j] == static_cast<int>(c)) continue;
+        const double d = (V.row(i) - V.row(static_cast<Eigen::Index>(j))).squaredNorm();
+        if (d < best) best = d, a = i, b = static_cast<int>(j);
+      }
+    adjacent[to_size(a)].push_back(b);
+    adjacent[to_size(b)].push_back(a);
+  }
+}
+
 Geodesic geodesic_from(const Vertices& V, const geometry::Faces& F, int source) {
-  const std::vector<std::vector<int>> adjacent = vertex_neighbours(V.rows(), F);
+  std::vector<std::vector<int>> adjacent = vertex_neighbours(V.rows(), F);
+  join_components(V, adjacent);
   Geodesic g{Eigen::VectorXd::Constant(V.rows(), 1e300), Eigen::VectorXi::Constant(V.rows(), -1)};
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
@@ -139,6 +180,40 @@ Vec3 band_centroid(const Vertices& V, double y, double half, double side, double
   return sum / n;
 }
 
+// What the landmarks below cannot place, refused rather than rigged wrongly (a cartoon's belly
+// wider than its shoulders, a head alone): each arm stays on its side and does not fold back on
+// itself, and two legs stand apart at knee height.
+void check_arm(const KinectJoints& J, double side, double H) {
+  const bool left = side > 0;
+  const auto at = [&](Joint l, Joint r) { return Vec3(J.row(index(left ? l : r)).transpose()); };
+  const Vec3 shoulder = at(Joint::ShoulderLeft, Joint::ShoulderRight),
+             elbow = at(Joint::ElbowLeft, Joint::ElbowRight),
+             wrist = at(Joint::WristLeft, Joint::WristRight);
+  const char* name = left ? "left" : "right";
+  if (elbow.x() * side < 0.03 * H || wrist.x() * side < 0.03 * H)
+    throw Error(
+        fmt::format("body mesh: the {} arm found runs to the other side of the body "
+                    "(elbow at x = {:.0f} mm, wrist at {:.0f} mm): not a standing human "
+                    "with arms apart that this rig can place",
+                    name, elbow.x(), wrist.x()));
+  if ((elbow - shoulder).norm() + (wrist - elbow).norm() > 1.5 * (wrist - shoulder).norm() ||
+      (wrist - shoulder).norm() < 0.2 * H)
+    throw Error(
+        fmt::format("body mesh: the {} arm found folds back on itself or is shorter than "
+                    "a fifth of the height: not a standing human with arms apart that "
+                    "this rig can place",
+                    name));
+}
+
+void check_legs(const Vertices& V, double H) {
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (std::abs(V(i, 1) - kKneeHeight * H) < 0.01 * H && std::abs(V(i, 0)) < 0.015 * H)
+      throw Error(
+          fmt::format("body mesh: no gap between two legs at knee height ({:.0f} mm): not "
+                      "a standing human this rig can place",
+                      kKneeHeight * H));
+}
+
 // The joints from landmarks: legs and torso at anthropometric heights; each arm along the surface
 // path from its fingertip (the vertex of that side farthest from the pelvis over the surface, so a
 // spread leg or a hand resting on the hip cannot be mistaken for it) at the segment lengths.
@@ -159,10 +234,11 @@ KinectJoints place_joints(const Vertices& V, double H, const Geodesic& G) {
     }
     foot = nf ? Vec3(foot / nf) : Vec3(ankle + Vec3(0, 0, 0.05 * H));
     foot.y() = std::max(foot.y(), 0.02 * H);
+    // Below the shoulders: a head or an ear is never a fingertip, however far it is.
     int tip = -1;
     for (Eigen::Index i = 0; i < V.rows(); ++i)
-      if (V(i, 0) * side > 0 && V(i, 1) > kKneeHeight * H && G.distance[i] < 1e299 &&
-          (tip < 0 || G.distance[i] > G.distance[tip]))
+      if (V(i, 0) * side > 0 && V(i, 1) > kKneeHeight * H && V(i, 1) < kShoulderHeight * H &&
+          G.distance[i] < 1e299 && (tip < 0 || G.distance[i] > G.distance[tip]))
         tip = static_cast<int>(i);
     if (tip < 0)
       throw Error("body mesh: no arm found on the " + std::string(left ? "left" : "right"));
@@ -175,15 +251,24 @@ KinectJoints place_joints(const Vertices& V, double H, const Geodesic& G) {
     Vec3 shoulder(side * 0.105 * H, kShoulderHeight * H, 0);
     shoulder.z() = band_centroid(V, kShoulderHeight * H, 0.01 * H, side, torso_x).z();
     shoulder = local_centroid(V, shoulder, 0.05 * H, 2, side);
+    // The arm's own length: along the path from the fingertip to where it passes the shoulder
+    // (a stylized body's arms are not 44 % of its height); the segments keep their proportions.
+    double arm = 0, nearest = 1e300;
+    for (int i = tip; i >= 0; i = G.previous[i])
+      if (const double d = (V.row(i).transpose() - shoulder).norm(); d < nearest)
+        nearest = d, arm = G.distance[tip] - G.distance[i];
+    arm = std::clamp(arm, 0.3 * H, 0.5 * H) / (kUpperArm + kForearm + kHandLength);
     set(left ? Joint::HipLeft : Joint::HipRight, hip);
     set(left ? Joint::KneeLeft : Joint::KneeRight, knee);
     set(left ? Joint::AnkleLeft : Joint::AnkleRight, ankle);
     set(left ? Joint::FootLeft : Joint::FootRight, foot);
     set(left ? Joint::ShoulderLeft : Joint::ShoulderRight, shoulder);
-    set(left ? Joint::ElbowLeft : Joint::ElbowRight, on_arm((kHandLength + kForearm) * H));
-    set(left ? Joint::WristLeft : Joint::WristRight, on_arm(kHandLength * H));
-    set(left ? Joint::HandLeft : Joint::HandRight, on_arm((kHandLength - kHandPoint) * H));
+    set(left ? Joint::ElbowLeft : Joint::ElbowRight, on_arm((kHandLength + kForearm) * arm));
+    set(left ? Joint::WristLeft : Joint::WristRight, on_arm(kHandLength * arm));
+    set(left ? Joint::HandLeft : Joint::HandRight, on_arm((kHandLength - kHandPoint) * arm));
+    check_arm(J, side, H);
   }
+  check_legs(V, H);
   const double torso_z = 0.5 * (band_centroid(V, kHipCenterHeight * H, 0.01 * H, 1, torso_x).z() +
                                 band_centroid(V, kHipCenterHeight * H, 0.01 * H, -1, torso_x).z());
   const double chest_z =
@@ -194,7 +279,16 @@ KinectJoints place_joints(const Vertices& V, double H, const Geodesic& G) {
   set(Joint::HipCenter, hc);
   set(Joint::ShoulderCenter, sc);
   set(Joint::Spine, hc + 0.2 * (sc - hc));
-  set(Joint::Head, local_centroid(V, Vec3(0, kHeadHeight * H, chest_z), 0.06 * H, 2));
+  // The head joint in the middle of the head (between the ears), not of whatever the centroid of
+  // a ball finds there (man.off's fell 45 mm behind it, into the back of the skull).
+  Vec3 lo = Vec3::Constant(1e300), hi = Vec3::Constant(-1e300);
+  for (Eigen::Index i = 0; i < V.rows(); ++i)
+    if (std::abs(V(i, 1) - kHeadHeight * H) < 0.03 * H && std::abs(V(i, 0)) < 0.1 * H) {
+      lo = lo.cwiseMin(V.row(i).transpose());
+      hi = hi.cwiseMax(V.row(i).transpose());
+    }
+  if (lo.x() > hi.x()) throw Error("body mesh: no head found at the top");
+  set(Joint::Head, Vec3(0.5 * (lo.x() + hi.x()), kHeadHeight * H, 0.5 * (lo.z() + hi.z())));
   return J;
 }
 

@@ -106,6 +106,47 @@ TEST(BodyRig, RefusesOutOfRangeHeightAndGirth) {
               ::testing::ThrowsMessage<Error>(HasSubstr("--girth")));
 }
 
+Eigen::Vector3d mid_head(const BodyRig& rig) {
+  // The middle of the head's cross-section at the head joint's height (within 3 % of stature).
+  const double H = rig.V.col(1).maxCoeff(), y = rig.joints(index(Joint::Head), 1);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+  for (Eigen::Index i = 0; i < rig.V.rows(); ++i)
+    if (std::abs(rig.V(i, 1) - y) < 0.03 * H && std::abs(rig.V(i, 0)) < 0.1 * H) {
+      lo = lo.cwiseMin(rig.V.row(i).transpose());
+      hi = hi.cwiseMax(rig.V.row(i).transpose());
+    }
+  return 0.5 * (lo + hi);
+}
+
+// Other humans: human.off and human-blend.off (assimp-testmodels, human.off in five parts: the
+// body, eyes and their corneas) rig with arms of human proportions hanging at their sides and the
+// head joint in the middle of the head; what the rig cannot place is refused saying so.
+TEST(BodyRig, RigsOtherHumansAndRefusesWhatIsNoStandingHuman) {
+  MIMIC_NEED_CONVERTED_SAMPLES();
+  for (const char* name : {"man.off", "human.off", "human-blend.off"}) {
+    const BodyRig rig = rig_body(geometry::read_off(test::sample_path(name)), {});
+    const double H = 1750;
+    for (int s = 0; s < 2; ++s) {
+      const double side = s ? -1 : 1;
+      const Joint sh = s ? Joint::ShoulderRight : Joint::ShoulderLeft,
+                  el = s ? Joint::ElbowRight : Joint::ElbowLeft,
+                  wr = s ? Joint::WristRight : Joint::WristLeft;
+      EXPECT_NEAR(bone(rig.joints, sh, el) / H, 0.17, 0.05) << name << " upper arm " << s;
+      EXPECT_NEAR(bone(rig.joints, el, wr) / H, 0.15, 0.04) << name << " forearm " << s;
+      EXPECT_GT(at(rig.joints, el).x() * side, at(rig.joints, sh).x() * side - 0.02 * H) << name;
+      EXPECT_LT(at(rig.joints, wr).y(), at(rig.joints, el).y()) << name;
+      EXPECT_LT(at(rig.joints, el).y(), at(rig.joints, sh).y()) << name;
+    }
+    EXPECT_LT((at(rig.joints, Joint::Head) - mid_head(rig)).norm(), 0.01 * H) << name;
+  }
+  // homer.off is a cartoon (the head a third of his height, stubby arms before a belly wider
+  // than his shoulders) and mannequin-devil.off a head: the landmarks cannot place their joints.
+  EXPECT_THAT([] { rig_body(geometry::read_off(test::sample_path("homer.off")), {}); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("not a standing human")));
+  EXPECT_THAT([] { rig_body(geometry::read_off(test::sample_path("mannequin-devil.off")), {}); },
+              ::testing::ThrowsMessage<Error>(HasSubstr("not a standing human")));
+}
+
 // Truth over the first three seconds of each of Debian's clips, every 10th frame.
 class TruthTest : public ::testing::TestWithParam<const char*> {};
 
@@ -140,12 +181,14 @@ TEST_P(TruthTest, JointsArePlausible) {
     EXPECT_GT(at(f.truth, Joint::Head).y(), at(f.truth, Joint::ShoulderCenter).y());
     EXPECT_GT(at(f.truth, Joint::ShoulderCenter).y(), at(f.truth, Joint::HipCenter).y());
     EXPECT_GT(at(f.truth, Joint::HipCenter).y(), at(f.truth, Joint::KneeLeft).y());
-    // The depth image sees the body's surface just in front of its spine.
+    // The depth image sees the body just in front of its spine: the belly, or a forearm before
+    // it (01_03's hands come together there).
     const Eigen::Vector2d s = capture::project(sim.intrinsics(), at(f.truth, Joint::Spine));
     const double depth =
         capture::disparity_to_mm(f.raw[to_size(std::lround(s.y()) * 640 + std::lround(s.x()))]);
     EXPECT_LT(depth, at(f.truth, Joint::Spine).z()) << "frame " << k;
-    EXPECT_GT(depth, at(f.truth, Joint::Spine).z() - 250) << "frame " << k;
+    EXPECT_GT(depth, at(f.truth, Joint::Spine).z() - 400) << "frame " << k;
+    EXPECT_TRUE(f.people.at(0).visible[index(Joint::Spine)]) << "frame " << k;
   }
   // Bones keep their length (the rig's) while the clip moves.
   for (double l : upper_arm) EXPECT_NEAR(l, upper_arm.front(), 1.0);
