@@ -1,10 +1,11 @@
 # simulate: the Kinect v1 simulator (host-side): scenes of people (rigged human bodies doing
 # motion capture clips or sampled poses, walking paths over the floor) seen through the Kinect
-# sensor model; the kiosk scenarios; writes fakenect dumps with truth.csv, and pictures of them.
+# sensor model; kiosk scenarios, the train/report split; writes fakenect dumps with truth.csv.
 mimic_add_library(mimic_simulate
   SOURCES bvh.cpp kinect_mapping.cpp body_rig.cpp depth_render.cpp depth_sensor.cpp
     pose_model.cpp pose_sampler.cpp clip_motion.cpp scene.cpp kinect_simulator.cpp truth_csv.cpp
-    scenarios.cpp preview.cpp
+    scenarios.cpp preview.cpp split.cpp
   DEPS mimic_capture mimic_geometry mimic_core Eigen3::Eigen fmt::fmt)
-# Where the build puts the sample meshes (target `samples`): the default body is man.off there.
+# Where the build puts the sample meshes (target `samples`): the default body is man.off there,
+# the split's human.off and human-blend.off beside it.
 target_compile_definitions(mimic_simulate PRIVATE MIMIC_BUILD_SAMPLES_DIR="${CMAKE_BINARY_DIR}/samples")

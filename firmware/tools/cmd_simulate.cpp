@@ -2,6 +2,7 @@
 // recording (fakenect dump + truth.csv) of simulated people
 // (firmware/simulate/kinect_simulator.hpp, scenarios.hpp), and with --preview pictures of it to
 // look at.
+#include <charconv>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -18,12 +19,13 @@
 #include "firmware/simulate/kinect_simulator.hpp"
 #include "firmware/simulate/preview.hpp"
 #include "firmware/simulate/scenarios.hpp"
+#include "firmware/simulate/split.hpp"
 
 namespace mimic::tools {
 namespace {
 
 struct SimulateArgs {
-  std::string out, scenario, bvh, body, passer_body, poses, preview;
+  std::string out, scenario, bvh, body, passer_body, poses, preview, split;
   std::vector<std::string> people;
   int frames = 0;
   double height = 0, girth = 0, distance = 0, yaw = 0;
@@ -150,8 +152,42 @@ void write_previews(simulate::KinectSimulator& sim, const std::filesystem::path&
   write(dir / "sheet.png", simulate::contact_sheet(sheet));
 }
 
+// --split held-out | training:N: each recording of that side into OUT/NAME/ (and its previews
+// into PREVIEW/NAME/).
+void run_split(const SimulateArgs& a) {
+  std::vector<simulate::RecordingSpec> recordings;
+  if (a.split == "held-out") {
+    recordings = simulate::held_out_recordings();
+  } else if (a.split.starts_with("training:")) {
+    int n = 0;
+    const std::string count = a.split.substr(9);
+    const auto [end, ec] = std::from_chars(count.data(), count.data() + count.size(), n);
+    if (ec != std::errc() || end != count.data() + count.size() || n < 1 || n > 100000)
+      throw error_at("--split",
+                     fmt::format("'{}': expected training:N with N 1 .. 100000", a.split));
+    recordings = simulate::training_recordings(n);
+  } else {
+    throw error_at("--split", fmt::format("'{}': expected held-out or training:N", a.split));
+  }
+  simulate::SplitAssets assets;
+  for (const simulate::RecordingSpec& r : recordings) {
+    simulate::KinectSimulator sim(simulate::recording_scene(r, assets));
+    const std::filesystem::path dir = std::filesystem::path(a.out) / r.name;
+    const int n = simulate::write_simulation(sim, dir, 0, a.force);
+    std::printf("%s: %d frames, %d %s -> %s\n", r.name.c_str(), n, sim.person_count(),
+                sim.person_count() == 1 ? "person" : "people", dir.c_str());
+    if (!a.preview.empty())
+      write_previews(sim, std::filesystem::path(a.preview) / r.name, n,
+                     std::min(a.preview_frames, n));
+  }
+}
+
 void run_simulate(const SimulateArgs& a) {
   if (a.frames < 0) throw error_at("--frames", "expected a count >= 0");
+  if (!a.split.empty()) {
+    run_split(a);
+    return;
+  }
   if (a.clutter && a.no_clutter) throw error_at("--no-clutter", "contradicts --clutter");
   if (a.preview_frames < 1 || a.preview_frames > 100)
     throw error_at("--preview-frames", "expected 1 .. 100");
@@ -191,6 +227,9 @@ void register_simulate(CLI::App& app) {
   cmd->add_option("--out", a->out, "Output folder: INDEX.txt, d-*.pgm, a-*.dump, truth.csv")
       ->required();
   cmd->add_option("--scenario", a->scenario, "What a kiosk sees (listed below)");
+  cmd->add_option("--split", a->split,
+                  "held-out or training:N: that side of the train/report split (split.hpp), "
+                  "each recording into OUT/NAME/");
   cmd->add_option("--bvh", a->bvh,
                   "The visitor's motion capture clip (BVH); alone: one visitor doing it whole; "
                   "with --scenario: instead of sampled poses");
