@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <vector>
 
+#include "firmware/core/index.hpp"
 #include "firmware/geometry/laplacian.hpp"
 
 namespace mimic::deform {
@@ -25,13 +26,14 @@ ArapSpokes arap_spokes(const Eigen::SparseMatrix<double>& L) {
       }
     }
   }
-  const double floor = positive_count > 0 ? 1e-6 * positive_sum / positive_count : 1e-6;
+  const double floor =
+      positive_count > 0 ? 1e-6 * positive_sum / static_cast<double>(positive_count) : 1e-6;
   ArapSpokes s;
   s.offset.resize(nv + 1);
   std::vector<int> nb;
   std::vector<double> w;
-  nb.reserve(L.nonZeros());
-  w.reserve(L.nonZeros());
+  nb.reserve(to_size(L.nonZeros()));
+  w.reserve(to_size(L.nonZeros()));
   // L is symmetric: column j lists the neighbours of j.
   for (int j = 0; j < L.outerSize(); ++j) {
     s.offset(j) = static_cast<int>(nb.size());
