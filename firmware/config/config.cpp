@@ -1,6 +1,8 @@
 // The one TOML reader of mimic (toml++ is compiled here only: 5-6 s per translation unit).
 #include "firmware/config/config.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <initializer_list>
@@ -531,36 +533,115 @@ Preset read_preset_table(Reader& r, const toml::table& root, const Character& c)
   return p;
 }
 
+constexpr std::array<std::pair<ButtonAction, std::string_view>, 7> kActionNames = {{
+    {ButtonAction::next_character, "next_character"},
+    {ButtonAction::previous_character, "previous_character"},
+    {ButtonAction::next_preset, "next_preset"},
+    {ButtonAction::previous_preset, "previous_preset"},
+    {ButtonAction::reset, "reset"},
+    {ButtonAction::installer_view, "installer_view"},
+    {ButtonAction::none, "none"},
+}};
+
 std::optional<ButtonAction> action_of(const std::string& s) {
-  if (s == "next_character") return ButtonAction::next_character;
-  if (s == "previous_character") return ButtonAction::previous_character;
-  if (s == "next_preset") return ButtonAction::next_preset;
-  if (s == "previous_preset") return ButtonAction::previous_preset;
-  if (s == "reset") return ButtonAction::reset;
-  if (s == "none") return ButtonAction::none;
+  for (const auto& [action, name] : kActionNames)
+    if (s == name) return action;
   return std::nullopt;
 }
 
-std::optional<ButtonAction> read_action(Reader& r, const toml::table& t, std::string_view key) {
-  auto s = r.string(t, key, false, "[[buttons.button]]");
+std::optional<ButtonAction> read_action(Reader& r, const toml::table& t, std::string_view key,
+                                        std::string_view context) {
+  auto s = r.string(t, key, false, context);
   if (!s) return std::nullopt;
   auto a = action_of(*s);
   if (!a)
     r.error(r.at(*t.get(key)),
             fmt::format("'{}' is \"{}\" (expected next_character, previous_character, "
-                        "next_preset, previous_preset, reset or none)",
+                        "next_preset, previous_preset, reset, installer_view or none)",
                         key, *s));
   return a;
 }
 
+std::optional<LineBias> bias_of(const std::string& s) {
+  if (s == "as_is") return LineBias::as_is;
+  if (s == "disable") return LineBias::disable;
+  if (s == "pull_up") return LineBias::pull_up;
+  if (s == "pull_down") return LineBias::pull_down;
+  return std::nullopt;
+}
+
+void read_chord(Reader& r, const toml::table& e, Buttons& b) {
+  r.only_keys(e, {"lines", "action"}, "[[buttons.chord]]");
+  Chord chord;
+  chord.where = r.at(e);
+  const toml::node* lines = e.get("lines");
+  const toml::array* list = lines ? lines->as_array() : nullptr;
+  if (!lines) {
+    r.error(chord.where, "[[buttons.chord]] needs 'lines' (the lines of 2 or more buttons)");
+  } else if (!list || list->size() < 2) {
+    r.error(r.at(*lines), "'lines' must be an array of 2 or more button lines");
+  } else {
+    for (const auto& n : *list) {
+      auto v = n.value_exact<std::int64_t>();
+      bool is_button = false;
+      for (const auto& btn : b.buttons) is_button = is_button || (v && btn.line == *v);
+      if (!v) {
+        r.error(r.at(n), "each entry of 'lines' must be a line number");
+      } else if (!is_button) {
+        r.error(r.at(n), fmt::format("line {} is not a button's (expected the line of a "
+                                     "[[buttons.button]]; give it action = \"none\" if it "
+                                     "only serves in chords)",
+                                     *v));
+      } else if (std::find(chord.lines.begin(), chord.lines.end(), *v) != chord.lines.end()) {
+        r.error(r.at(n), fmt::format("line {} is listed twice in this chord", *v));
+      } else {
+        chord.lines.push_back(static_cast<int>(*v));
+      }
+    }
+  }
+  if (!e.get("action")) r.error(chord.where, "[[buttons.chord]] needs 'action'");
+  if (auto a = read_action(r, e, "action", "[[buttons.chord]]")) chord.action = *a;
+  std::vector<int> sorted = chord.lines;
+  std::sort(sorted.begin(), sorted.end());
+  for (const auto& other : b.chords) {
+    std::vector<int> o = other.lines;
+    std::sort(o.begin(), o.end());
+    if (o == sorted && !sorted.empty())
+      r.error(chord.where, "this chord's lines are already another chord's");
+  }
+  b.chords.push_back(std::move(chord));
+}
+
 void read_buttons(Reader& r, const toml::table& t, Buttons& b) {
-  r.only_keys(t, {"chip", "active_low", "debounce_ms", "long_press_ms", "button"}, "[buttons]");
-  if (auto v = r.string(t, "chip", false, "[buttons]")) b.chip = *v;
+  r.only_keys(t,
+              {"chip", "active_low", "bias", "debounce_ms", "long_press_ms", "led_line",
+               "led_active_low", "button", "chord"},
+              "[buttons]");
+  b.configured = true;
+  b.where = r.at(t);
+  if (auto v = r.string(t, "chip", false, "[buttons]")) {
+    if (v->empty())
+      r.error(r.at(*t.get("chip")),
+              "'chip' must name a GPIO chip (e.g. \"gpiochip0\", a path "
+              "under /dev, a label or a number)");
+    else
+      b.chip = *v;
+  }
   if (auto v = r.boolean(t, "active_low")) b.active_low = *v;
+  if (auto v = r.string(t, "bias", false, "[buttons]")) {
+    if (auto bias = bias_of(*v))
+      b.bias = *bias;
+    else
+      r.error(r.at(*t.get("bias")),
+              fmt::format("'bias' is \"{}\" (expected pull_up, pull_down, disable or as_is)", *v));
+  }
   if (auto v = r.integer(t, "debounce_ms", 0, 1000, false, "[buttons]"))
     b.debounce_ms = static_cast<int>(*v);
   if (auto v = r.integer(t, "long_press_ms", 100, 10000, false, "[buttons]"))
     b.long_press_ms = static_cast<int>(*v);
+  if (auto v = r.integer(t, "led_line", 0, 1023, false, "[buttons]"))
+    b.led_line = static_cast<int>(*v);
+  if (auto v = r.boolean(t, "led_active_low")) b.led_active_low = *v;
   for (const toml::table* e : r.tables(t, "button")) {
     r.only_keys(*e, {"line", "action", "long_action"}, "[[buttons.button]]");
     Button btn;
@@ -570,16 +651,23 @@ void read_buttons(Reader& r, const toml::table& t, Buttons& b) {
     for (const auto& other : b.buttons)
       if (other.line == btn.line && e->get("line"))
         r.error(r.at(*e->get("line")), fmt::format("line {} is used by two buttons", btn.line));
+    if (b.led_line >= 0 && btn.line == b.led_line && e->get("line"))
+      r.error(r.at(*e->get("line")),
+              fmt::format("line {} is the LED's (led_line) and cannot be a button too", btn.line));
     if (!e->get("action")) r.error(btn.where, "[[buttons.button]] needs 'action'");
-    if (auto a = read_action(r, *e, "action")) btn.action = *a;
+    if (auto a = read_action(r, *e, "action", "[[buttons.button]]")) btn.action = *a;
     btn.long_action = btn.action;
-    if (auto a = read_action(r, *e, "long_action")) btn.long_action = *a;
+    if (auto a = read_action(r, *e, "long_action", "[[buttons.button]]")) btn.long_action = *a;
     b.buttons.push_back(btn);
   }
+  for (const toml::table* e : r.tables(t, "chord")) read_chord(r, *e, b);
 }
 
 void read_display(Reader& r, const toml::table& t, Display& d) {
-  r.only_keys(t, {"backend", "device", "width", "height", "fps"}, "[display]");
+  r.only_keys(t,
+              {"backend", "device", "width", "height", "fps", "hint", "installer_view",
+               "frames_dir", "frames_every"},
+              "[display]");
   if (auto v = r.string(t, "backend", false, "[display]")) {
     if (*v == "kms" || *v == "surfaceless")
       d.backend = *v;
@@ -592,6 +680,36 @@ void read_display(Reader& r, const toml::table& t, Display& d) {
   if (auto v = r.integer(t, "height", 64, 8192, false, "[display]"))
     d.height = static_cast<int>(*v);
   if (auto v = r.integer(t, "fps", 1, 240, false, "[display]")) d.fps = static_cast<int>(*v);
+  if (auto v = r.boolean(t, "hint")) d.hint = *v;
+  if (auto v = r.boolean(t, "installer_view")) d.installer_view = *v;
+  if (auto p = r.path(t, "frames_dir", false, "[display]")) {
+    d.frames_dir = *p;
+    d.frames_where = r.at(*t.get("frames_dir"));
+    if (d.backend != "surfaceless")
+      r.error(d.frames_where,
+              "'frames_dir' needs backend = \"surfaceless\" (frames are read "
+              "back from the offscreen surface)");
+  }
+  if (auto v = r.integer(t, "frames_every", 1, 1000, false, "[display]"))
+    d.frames_every = static_cast<int>(*v);
+}
+
+void read_tracking(Reader& r, const toml::table& t, Tracking& k) {
+  r.only_keys(t, {"x_min", "x_max", "z_min", "z_max", "model"}, "[tracking]");
+  k.where = r.at(t);
+  if (auto v = r.number(t, "x_min", -10, 10, false, "[tracking]")) k.x_min = *v;
+  if (auto v = r.number(t, "x_max", -10, 10, false, "[tracking]")) k.x_max = *v;
+  if (auto v = r.number(t, "z_min", 0, 10, false, "[tracking]")) k.z_min = *v;
+  if (auto v = r.number(t, "z_max", 0, 10, false, "[tracking]")) k.z_max = *v;
+  if (k.x_min >= k.x_max)
+    r.error(k.where, fmt::format("the play area's x_min ({}) must be below x_max ({}) (metres "
+                                 "across the floor)",
+                                 k.x_min, k.x_max));
+  if (k.z_min >= k.z_max)
+    r.error(k.where, fmt::format("the play area's z_min ({}) must be below z_max ({}) (metres "
+                                 "away from the sensor)",
+                                 k.z_min, k.z_max));
+  if (auto p = r.path(t, "model", false, "[tracking]")) k.model = *p;
 }
 
 void read_kinect(Reader& r, const toml::table& t, Kinect& k) {
@@ -627,6 +745,12 @@ void read_logging(Reader& r, const toml::table& t, Logging& l) {
 
 }  // namespace
 
+std::string_view action_name(ButtonAction action) {
+  for (const auto& [a, name] : kActionNames)
+    if (a == action) return name;
+  return "none";
+}
+
 Character read_character(const fs::path& file, const LoadOptions& options, Diagnostics& diag) {
   Reader r(file, options, diag);
   auto root = r.parse();
@@ -658,10 +782,10 @@ Appliance read_appliance(const fs::path& file, const LoadOptions& options, Diagn
   a.file = r.file();
   auto root = r.parse();
   if (!root) return a;
-  r.only_keys(
-      *root,
-      {"solver", "solver_iterations", "display", "kinect", "logging", "buttons", "character"},
-      "the appliance file");
+  r.only_keys(*root,
+              {"solver", "solver_iterations", "display", "kinect", "tracking", "logging", "buttons",
+               "character"},
+              "the appliance file");
   if (auto v = r.string(*root, "solver", false, "the appliance file")) {
     if (*v == "paper" || *v == "arap")
       a.solver = *v;
@@ -674,6 +798,7 @@ Appliance read_appliance(const fs::path& file, const LoadOptions& options, Diagn
   if (const toml::table* t = r.table(*root, "display")) read_display(r, *t, a.display);
   if (const toml::table* t = r.table(*root, "kinect")) read_kinect(r, *t, a.kinect);
   if (const toml::table* t = r.table(*root, "logging")) read_logging(r, *t, a.logging);
+  if (const toml::table* t = r.table(*root, "tracking")) read_tracking(r, *t, a.tracking);
   if (const toml::table* t = r.table(*root, "buttons")) read_buttons(r, *t, a.buttons);
   for (const toml::table* t : r.tables(*root, "character")) {
     r.only_keys(*t, {"file", "presets"}, "[[character]]");

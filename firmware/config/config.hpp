@@ -4,7 +4,8 @@
 // toml++: it costs 5-6 s of compile per unit).
 //
 // Files (configs/ holds the samples; docs in configs/README.md):
-//   appliance  mimic.toml: [display] [kinect] [logging] [buttons] and [[character]] in button
+//   appliance  mimic.toml: [display] [kinect] [tracking] [logging] [buttons] and [[character]] in
+//   button
 //              order, each naming a character file and its presets in button order.
 //   character  characters/NAME.toml: mesh, cache, [display] transform and framing, colour,
 //              [[handle]] regions, the preset files.
@@ -22,6 +23,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -159,9 +161,12 @@ enum class ButtonAction : std::uint8_t {
   previous_character,
   next_preset,
   previous_preset,
-  reset,
+  reset,           // back to rest: forget the visitor, ease the character to its rest pose
+  installer_view,  // show or hide the installer view (depth image and fitted skeleton)
   none
 };
+// "next_character", ... as the config spells them.
+std::string_view action_name(ButtonAction action);
 
 struct Button {
   int line = 0;  // line offset on the chip
@@ -170,12 +175,29 @@ struct Button {
   Where where;
 };
 
+// Several buttons held down together: their own short and long actions are dropped and the
+// chord's action fires once, when the last of them goes down.
+struct Chord {
+  std::vector<int> lines;  // 2 or more lines, each a [[buttons.button]]'s
+  ButtonAction action = ButtonAction::none;
+  Where where;
+};
+
+// How the chip's pull resistors are set for the button lines (libgpiod's request flags).
+enum class LineBias : std::uint8_t { as_is, disable, pull_up, pull_down };
+
 struct Buttons {
-  std::string chip = "gpiochip0";
-  bool active_low = true;
-  int debounce_ms = 30;
-  int long_press_ms = 800;
+  bool configured = false;  // a [buttons] table is there (none: the kiosk runs without buttons)
+  std::string chip = "gpiochip0";  // a name under /dev ("gpiochip0"), a path, a label or a number
+  bool active_low = true;          // pressed = the line reads low (a button to ground)
+  LineBias bias = LineBias::pull_up;
+  int debounce_ms = 30;     // an edge counts once the line has held its level this long
+  int long_press_ms = 800;  // held this long: the long action (at that moment, not on release)
+  int led_line = -1;        // an output line for a status LED; -1: none
+  bool led_active_low = false;
   std::vector<Button> buttons;
+  std::vector<Chord> chords;
+  Where where;  // the [buttons] table
 };
 
 struct Display {
@@ -183,6 +205,22 @@ struct Display {
   std::string device = "/dev/dri/card0";
   int width = 1280, height = 720;
   int fps = 30;
+  bool hint = true;             // attract mode shows a short "step in" hint on screen
+  bool installer_view = false;  // the installer view is on from the start
+  // surfaceless only: every `frames_every`-th frame is written to this folder as a PNG, so a run
+  // can be looked at (empty: none).
+  std::filesystem::path frames_dir;
+  int frames_every = 1;
+  Where frames_where;
+};
+
+// Where a visitor to follow stands (tracking::PlayArea): a box on the floor, metres, in the
+// sensor's floor frame (origin below the sensor, x across, z away along the floor).
+struct Tracking {
+  double x_min = -1.0, x_max = 1.0;
+  double z_min = 0.8, z_max = 3.5;
+  std::filesystem::path model;  // the tracker's trained model; empty: its default
+  Where where;
 };
 
 struct Kinect {
@@ -211,6 +249,7 @@ struct Appliance {
   Kinect kinect;
   Logging logging;
   Buttons buttons;
+  Tracking tracking;
   std::vector<ApplianceCharacter> characters;  // in button order
   std::string solver = "arap";                 // deform::make_solver's name
   int solver_iterations = 0;  // 0: the solver's default (deform::default_iterations)

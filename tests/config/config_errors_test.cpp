@@ -325,7 +325,7 @@ const Case kApplianceCases[] = {
      "1:21: 'solver_iterations' is 0 (expected an integer in [1, 100])"},
     {"Unknown", "solvers = 1\n" CHARACTER,
      "1:11: unknown key 'solvers' in the appliance file (expected one of: solver, "
-     "solver_iterations, display, kinect, logging, buttons, character)"},
+     "solver_iterations, display, kinect, tracking, logging, buttons, character)"},
     {"Backend", CHARACTER "[display]\nbackend = \"x11\"\n",
      "4:11: 'backend' is \"x11\" (expected \"kms\" or \"surfaceless\")"},
     {"Width", CHARACTER "[display]\nwidth = 10\n",
@@ -351,18 +351,68 @@ const Case kApplianceCases[] = {
      "3:1: [[buttons.button]] needs 'action'"},
     {"ButtonAction", CHARACTER "[[buttons.button]]\nline = 3\naction = \"jump\"\n",
      "5:10: 'action' is \"jump\" (expected next_character, previous_character, next_preset, "
-     "previous_preset, reset or none)"},
+     "previous_preset, reset, installer_view or none)"},
     {"ButtonLongAction",
      CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
                "long_action = \"hold\"\n",
      "6:15: 'long_action' is \"hold\" (expected next_character, previous_character, next_preset, "
-     "previous_preset, reset or none)"},
+     "previous_preset, reset, installer_view or none)"},
     {"ButtonLineTwice",
      CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
                "[[buttons.button]]\nline = 3\naction = \"next_preset\"\n",
      "7:8: line 3 is used by two buttons"},
     {"ButtonLineRange", CHARACTER "[[buttons.button]]\nline = 2000\naction = \"reset\"\n",
      "4:8: 'line' is 2000 (expected an integer in [0, 1023])"},
+    {"Bias", CHARACTER "[buttons]\nbias = \"up\"\n",
+     "4:8: 'bias' is \"up\" (expected pull_up, pull_down, disable or as_is)"},
+    {"Chip", CHARACTER "[buttons]\nchip = \"\"\n",
+     "4:8: 'chip' must name a GPIO chip (e.g. \"gpiochip0\", a path under /dev, a label or a "
+     "number)"},
+    {"LedLine", CHARACTER "[buttons]\nled_line = 1024\n",
+     "4:12: 'led_line' is 1024 (expected an integer in [0, 1023])"},
+    {"LedIsAButton",
+     CHARACTER "[buttons]\nled_line = 3\n[[buttons.button]]\nline = 3\naction = \"reset\"\n",
+     "6:8: line 3 is the LED's (led_line) and cannot be a button too"},
+    {"ChordNoLines", CHARACTER "[[buttons.chord]]\naction = \"installer_view\"\n",
+     "3:1: [[buttons.chord]] needs 'lines' (the lines of 2 or more buttons)"},
+    {"ChordOneLine",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "[[buttons.chord]]\nlines = [3]\naction = \"installer_view\"\n",
+     "7:9: 'lines' must be an array of 2 or more button lines"},
+    {"ChordNotAButton",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "[[buttons.chord]]\nlines = [3, 4]\naction = \"installer_view\"\n",
+     "7:13: line 4 is not a button's (expected the line of a [[buttons.button]]; give it action "
+     "= \"none\" if it only serves in chords)"},
+    {"ChordTwiceTheLine",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "[[buttons.chord]]\nlines = [3, 3]\naction = \"installer_view\"\n",
+     "7:13: line 3 is listed twice in this chord"},
+    {"ChordNoAction",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "[[buttons.button]]\nline = 4\naction = \"none\"\n"
+               "[[buttons.chord]]\nlines = [3, 4]\n",
+     "9:1: [[buttons.chord]] needs 'action'"},
+    {"ChordSameLines",
+     CHARACTER "[[buttons.button]]\nline = 3\naction = \"reset\"\n"
+               "[[buttons.button]]\nline = 4\naction = \"none\"\n"
+               "[[buttons.chord]]\nlines = [3, 4]\naction = \"installer_view\"\n"
+               "[[buttons.chord]]\nlines = [4, 3]\naction = \"reset\"\n",
+     "12:1: this chord's lines are already another chord's"},
+    {"FramesDirNeedsSurfaceless", CHARACTER "[display]\nframes_dir = \"frames\"\n",
+     "4:14: 'frames_dir' needs backend = \"surfaceless\" (frames are read back from the "
+     "offscreen surface)"},
+    {"FramesEvery", CHARACTER "[display]\nframes_every = 0\n",
+     "4:16: 'frames_every' is 0 (expected an integer in [1, 1000])"},
+    {"Hint", CHARACTER "[display]\nhint = 1\n", "4:8: 'hint' must be true or false"},
+    {"PlayAreaX", CHARACTER "[tracking]\nx_min = 1\nx_max = 0\n",
+     "3:1: the play area's x_min (1) must be below x_max (0) (metres across the floor)"},
+    {"PlayAreaZ", CHARACTER "[tracking]\nz_max = 0.5\n",
+     "3:1: the play area's z_min (0.8) must be below z_max (0.5) (metres away from the sensor)"},
+    {"PlayAreaRange", CHARACTER "[tracking]\nz_min = -1\n",
+     "4:9: 'z_min' is -1 (expected a number in [0, 10])"},
+    {"TrackingUnknown", CHARACTER "[tracking]\nx_mn = 1\n",
+     "4:8: unknown key 'x_mn' in [tracking] (expected one of: x_min, x_max, z_min, z_max, model)"},
     {"CharacterNoFile", "[[character]]\npresets = [\"p\"]\n",
      "1:1: [[character]] needs 'file' (a path)\n"
      "0:0: the appliance needs at least one [[character]] (file + presets)"},
@@ -398,6 +448,62 @@ TEST(ApplianceErrors, CharacterProblemsNameTheCharacterFile) {
   } catch (const Error& e) {
     EXPECT_EQ(std::string(e.what()), d.str().substr(0, d.str().size() - 1));
   }
+}
+
+TEST(Appliance, ReadsTheKioskKeys) {
+  const fs::path dir = test::scratch_dir();
+  test::write_text(dir / "blob.toml", std::string("presets = [\"p.toml\"]\n") + kCharacter);
+  test::write_text(dir / "p.toml", std::string("name = \"p\"\n") + kMap);
+  const fs::path file = test::write_text(
+      dir / "mimic.toml",
+      "[[character]]\nfile = \"blob.toml\"\n"
+      "[display]\nbackend = \"surfaceless\"\nhint = false\ninstaller_view = true\n"
+      "frames_dir = \"frames\"\nframes_every = 3\n"
+      "[tracking]\nx_min = -0.5\nx_max = 0.7\nz_min = 1\nz_max = 3\nmodel = \"forest.bin\"\n"
+      "[buttons]\nchip = \"/dev/gpiochip1\"\nactive_low = false\nbias = \"pull_down\"\n"
+      "led_line = 18\nled_active_low = true\n"
+      "[[buttons.button]]\nline = 17\naction = \"next_character\"\n"
+      "[[buttons.button]]\nline = 27\naction = \"none\"\n"
+      "[[buttons.chord]]\nlines = [17, 27]\naction = \"installer_view\"\n");
+  Diagnostics d;
+  const Appliance a = read_appliance(file, options(), d);
+  ASSERT_TRUE(d.ok()) << d.str();
+  EXPECT_FALSE(a.display.hint);
+  EXPECT_TRUE(a.display.installer_view);
+  EXPECT_EQ(a.display.frames_dir, dir / "frames");
+  EXPECT_EQ(a.display.frames_every, 3);
+  EXPECT_EQ(a.tracking.x_min, -0.5);
+  EXPECT_EQ(a.tracking.x_max, 0.7);
+  EXPECT_EQ(a.tracking.z_min, 1.0);
+  EXPECT_EQ(a.tracking.z_max, 3.0);
+  EXPECT_EQ(a.tracking.model, dir / "forest.bin");
+  EXPECT_TRUE(a.buttons.configured);
+  EXPECT_EQ(a.buttons.chip, "/dev/gpiochip1");
+  EXPECT_FALSE(a.buttons.active_low);
+  EXPECT_EQ(a.buttons.bias, LineBias::pull_down);
+  EXPECT_EQ(a.buttons.led_line, 18);
+  EXPECT_TRUE(a.buttons.led_active_low);
+  ASSERT_EQ(a.buttons.buttons.size(), 2u);
+  EXPECT_EQ(a.buttons.buttons[1].action, ButtonAction::none);
+  ASSERT_EQ(a.buttons.chords.size(), 1u);
+  EXPECT_EQ(a.buttons.chords[0].lines, (std::vector<int>{17, 27}));
+  EXPECT_EQ(a.buttons.chords[0].action, ButtonAction::installer_view);
+  EXPECT_EQ(action_name(ButtonAction::installer_view), "installer_view");
+}
+
+TEST(Appliance, NoButtonsTableMeansNoButtons) {
+  const fs::path dir = test::scratch_dir();
+  test::write_text(dir / "blob.toml", std::string("presets = [\"p.toml\"]\n") + kCharacter);
+  test::write_text(dir / "p.toml", std::string("name = \"p\"\n") + kMap);
+  const fs::path file =
+      test::write_text(dir / "mimic.toml", "[[character]]\nfile = \"blob.toml\"\n");
+  Diagnostics d;
+  const Appliance a = read_appliance(file, options(), d);
+  ASSERT_TRUE(d.ok()) << d.str();
+  EXPECT_FALSE(a.buttons.configured);
+  EXPECT_TRUE(a.display.hint);
+  EXPECT_FALSE(a.display.installer_view);
+  EXPECT_TRUE(a.display.frames_dir.empty());
 }
 
 TEST(ConfigKind, FromTopLevelKeys) {
