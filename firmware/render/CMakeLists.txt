@@ -1,5 +1,5 @@
 # The GLES 3.0 renderer (no EGL here: surfaces come from platform/display through surface.hpp).
 mimic_add_library(mimic_render
   SOURCES renderer.cpp shaders.cpp framing.cpp skin_attributes.cpp normals.cpp image.cpp png.cpp
-          image_compare.cpp
+          image_compare.cpp overlay.cpp
   DEPS mimic_deform mimic_core Eigen3::Eigen PkgConfig::GLES PkgConfig::PNG fmt::fmt)

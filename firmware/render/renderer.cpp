@@ -1,6 +1,7 @@
 #include "firmware/render/renderer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -126,6 +127,18 @@ struct Renderer::State {
   GLint max_texture_size = 0;
   int samples = 0;
 
+  // The overlays (set_overlays) and their textures, one per slot.
+  struct OverlaySlot {
+    GlTexture texture;
+    int width = 0, height = 0, channels = 0;
+    std::uint64_t version = 0;
+    bool uploaded = false;
+  };
+  std::array<Overlay, kMaxOverlays> overlays{};
+  std::array<OverlaySlot, kMaxOverlays> overlay_slots;
+  int overlay_count = 0;
+  GlProgram overlay_program;
+
   GlFramebuffer msaa_framebuffer;
   GlRenderbuffer msaa_colour, msaa_depth;
   FrameTarget target;
@@ -143,6 +156,7 @@ struct Renderer::State {
   void blend_on_gpu();
   void draw_frame();
   void draw_character(bool shadow);
+  void draw_overlays();
 };
 
 void Renderer::State::init_gl() {
@@ -157,6 +171,7 @@ void Renderer::State::init_gl() {
   samples = std::min(options.samples, static_cast<int>(max_samples));
   if (samples <= 1) samples = 0;
   backdrop_program = link(shaders::background_vertex(), shaders::backdrop_fragment(), "backdrop");
+  overlay_program = link(shaders::overlay_vertex(), shaders::overlay_fragment(), "overlay");
   empty_vao = make_vertex_array();
   gl_ready = true;
   log::debug("renderer: {} on {}, {}x multisampling", version,
@@ -433,6 +448,61 @@ void Renderer::State::draw_frame() {
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
 }
 
+// The overlays over the resolved frame, in the surface's target: each image's texture is
+// (re)made when its size changes and refilled when its version does.
+void Renderer::State::draw_overlays() {
+  if (overlay_count == 0) return;
+  glViewport(0, 0, target.width, target.height);
+  glDisable(GL_DEPTH_TEST);
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  const GLuint p = overlay_program.get();
+  glUseProgram(p);
+  glActiveTexture(GL_TEXTURE0);
+  set(p, "u_image", 0);
+  glBindVertexArray(empty_vao.get());
+  for (int i = 0; i < overlay_count; ++i) {
+    const Overlay& o = overlays[static_cast<std::size_t>(i)];
+    OverlaySlot& slot = overlay_slots[static_cast<std::size_t>(i)];
+    if (!slot.texture || slot.width != o.width || slot.height != o.height ||
+        slot.channels != o.channels) {
+      slot.texture = make_texture();
+      glBindTexture(GL_TEXTURE_2D, slot.texture.get());
+      glTexStorage2D(GL_TEXTURE_2D, 1, o.channels == 4 ? GL_RGBA8 : GL_RGB8, o.width, o.height);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+      glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+      slot.width = o.width;
+      slot.height = o.height;
+      slot.channels = o.channels;
+      slot.uploaded = false;
+    }
+    glBindTexture(GL_TEXTURE_2D, slot.texture.get());
+    if (!slot.uploaded || slot.version != o.version) {
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+      glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, o.width, o.height, o.channels == 4 ? GL_RGBA : GL_RGB,
+                      GL_UNSIGNED_BYTE, o.pixels.data());
+      glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+      slot.version = o.version;
+      slot.uploaded = true;
+      upload_bytes += o.pixels.size();
+    }
+    // The quad in normalized device coordinates (y up; the overlay's y is from the top).
+    const float w = static_cast<float>(target.width), h = static_cast<float>(target.height);
+    const float x0 = 2.0f * static_cast<float>(o.x) / w - 1.0f;
+    const float x1 = 2.0f * static_cast<float>(o.x + o.screen_width) / w - 1.0f;
+    const float y1 = 1.0f - 2.0f * static_cast<float>(o.y) / h;
+    const float y0 = 1.0f - 2.0f * static_cast<float>(o.y + o.screen_height) / h;
+    glUniform4f(glGetUniformLocation(p, "u_rect"), x0, y0, x1, y1);
+    set(p, "u_opacity", std::clamp(o.opacity, 0.0f, 1.0f));
+    glDrawArrays(GL_TRIANGLE_STRIP, 0, 4);
+  }
+  glBindVertexArray(0);
+  glDisable(GL_BLEND);
+}
+
 Renderer::Renderer(Surface& surface, const RendererOptions& options)
     : state_(std::make_unique<State>(surface, options)) {}
 
@@ -455,6 +525,23 @@ void Renderer::set_character(const Character& character, const Look& look) {
   state_->packed = std::move(packed);
   state_->have_character = true;
   state_->character_uploaded = false;
+}
+
+void Renderer::set_overlays(std::span<const Overlay> overlays) {
+  if (overlays.size() > static_cast<std::size_t>(kMaxOverlays))
+    throw error_at(kWhere,
+                   fmt::format("{} overlays given, at most {}", overlays.size(), kMaxOverlays));
+  for (std::size_t i = 0; i < overlays.size(); ++i) {
+    const Overlay& o = overlays[i];
+    if (o.width <= 0 || o.height <= 0 || (o.channels != 3 && o.channels != 4) ||
+        o.pixels.size() != static_cast<std::size_t>(o.width) * static_cast<std::size_t>(o.height) *
+                               static_cast<std::size_t>(o.channels))
+      throw error_at(kWhere, fmt::format("overlay {}: {} bytes for a {}x{} image of {} channels "
+                                         "(expected width x height x 3 or 4, each > 0)",
+                                         i, o.pixels.size(), o.width, o.height, o.channels));
+    state_->overlays[i] = o;
+  }
+  state_->overlay_count = static_cast<int>(overlays.size());
 }
 
 bool Renderer::render(std::span<const float> transforms) {
@@ -485,6 +572,7 @@ bool Renderer::render(std::span<const float> transforms) {
     s.upload_cpu_blend(transforms);
   }
   s.draw_frame();
+  s.draw_overlays();
   s.surface.present();
   return true;
 }

@@ -18,6 +18,7 @@
 #include <Eigen/Core>
 
 #include "firmware/deform/blend.hpp"
+#include "firmware/render/overlay.hpp"
 #include "firmware/render/surface.hpp"
 
 namespace mimic::render {
@@ -69,6 +70,12 @@ class Renderer {
   // Switches the character (between frames). Validates the skin and faces (mimic::Error naming
   // what is wrong). Throws when T exceeds what one transform texture holds.
   void set_character(const Character& character, const Look& look);
+
+  // The pictures drawn over every following frame, after the character (overlay.hpp; at most
+  // kMaxOverlays, an empty span: none). Their pixels must stay valid until the next render(),
+  // which uploads those whose version changed. Allocates nothing. Throws mimic::Error for more
+  // than kMaxOverlays or an image whose pixels do not match its size.
+  void set_overlays(std::span<const Overlay> overlays);
 
   // Draws a frame with these control transforms (T by 12) and presents it. Returns false when
   // the surface has nothing to draw on right now (display unplugged). Throws mimic::Error when

@@ -216,4 +216,29 @@ void main() { o_colour = vec4(0.0); }
 )";
 }
 
+std::string overlay_vertex() {
+  return std::string(kHeader) + R"(
+uniform vec4 u_rect;  // x0, y0, x1, y1 in normalized device coordinates
+out vec2 v_uv;
+void main() {
+  vec2 corner = vec2(gl_VertexID % 2 == 1 ? 1.0 : 0.0, gl_VertexID >= 2 ? 1.0 : 0.0);
+  v_uv = vec2(corner.x, 1.0 - corner.y);  // the image's first row is its top
+  gl_Position = vec4(mix(u_rect.xy, u_rect.zw, corner), 0.0, 1.0);
+}
+)";
+}
+
+std::string overlay_fragment() {
+  return std::string(kHeader) + R"(
+in vec2 v_uv;
+uniform sampler2D u_image;
+uniform float u_opacity;
+out vec4 o_colour;
+void main() {
+  vec4 c = texture(u_image, v_uv);
+  o_colour = vec4(c.rgb, c.a * u_opacity);
+}
+)";
+}
+
 }  // namespace mimic::render::shaders

@@ -18,5 +18,7 @@ std::string character_fragment();
 std::string background_vertex();  // a full-screen triangle
 std::string backdrop_fragment();  // gradient and floor, with background_vertex
 std::string null_fragment();      // for the blend pass, which rasterizes nothing
+std::string overlay_vertex();     // a screen rectangle (u_rect) from gl_VertexID, a strip of 4
+std::string overlay_fragment();   // an image texture (top row first), times u_opacity
 
 }  // namespace mimic::render::shaders

@@ -11,6 +11,7 @@ target_link_libraries(mimic_render_test_support PUBLIC mimic_render mimic_geomet
 
 mimic_add_test(render_test
   SOURCES renderer_test.cpp render_errors_test.cpp render_units_test.cpp kms_surface_test.cpp
+          overlay_test.cpp
   DEPS mimic_render_test_support mimic_display)
 
 # `mimic render` run as a user runs it: argument and truth.csv errors, a baked truth sequence.
