@@ -1,0 +1,34 @@
+#pragma once
+// A character's cache at mimicd's start. The package ships caches baked on the build host; when
+// one is missing, stale (its mesh changed) or refused (corrupt, another version), the board bakes
+// its own into the state folder (/var/lib/mimic/caches, systemd's StateDirectory) and uses that,
+// now and at later starts; when that cannot be done either, the character is skipped.
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "firmware/config/config.hpp"
+
+namespace mimic::app {
+
+struct CacheChoice {
+  enum class Source { configured, state, baked };
+  Source source = Source::configured;
+  std::filesystem::path path;
+  std::string refused;  // why the configured cache (and the state folder's) could not be used
+};
+
+// Called as each bake phase starts ("armadillo: eigenfields"), for the STATUS line.
+using CacheProgress = std::function<void(const std::string& what)>;
+
+// The state folder's cache for `character`: state_dir/caches/<name>.cache.
+std::filesystem::path state_cache_path(const config::Character& character,
+                                       const std::filesystem::path& state_dir);
+
+// The configured cache when it opens and is fresh against the character's mesh; else the state
+// folder's when that one is; else (allow_bake) a new bake into the state folder. Throws
+// mimic::Error naming every file refused and why when none is usable.
+CacheChoice choose_cache(const config::Character& character, const std::filesystem::path& state_dir,
+                         bool allow_bake, const CacheProgress& progress = {});
+
+}  // namespace mimic::app
