@@ -23,9 +23,8 @@ include(MimicDependencies)
 add_subdirectory(firmware)
 add_subdirectory(platform)
 include(MimicSamples)
+include(MimicInstall)  # before the tests: tests/package installs the .deb it makes
 if(MIMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
-
-include(MimicInstall)
