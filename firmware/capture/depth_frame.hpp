@@ -6,6 +6,7 @@
 //        from raw through the sensor model (capture/sensor_model.hpp)
 //   rgb  480*640*3 bytes when the source was asked for colour, else empty
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <vector>
 
@@ -37,10 +38,12 @@ struct DepthFrame {
   std::uint32_t device_timestamp = 0;  // the device clock as the callback got it (60 MHz ticks)
   std::uint64_t timestamp_us = 0;      // the device clock unwrapped, in microseconds
   std::uint64_t sequence = 0;          // 0, 1, 2, ... in arrival order since the source started
-  std::vector<std::uint16_t> raw;      // kDepthPixels
-  std::vector<std::uint16_t> mm;       // kDepthPixels
-  std::vector<std::uint8_t> rgb;       // kDepthPixels * 3, or empty
-  AccelSample accel;                   // the last accelerometer reading before this frame
+  // When the source received it (a device callback, a file read): where a frame's latency starts.
+  std::chrono::steady_clock::time_point arrival{};
+  std::vector<std::uint16_t> raw;  // kDepthPixels
+  std::vector<std::uint16_t> mm;   // kDepthPixels
+  std::vector<std::uint8_t> rgb;   // kDepthPixels * 3, or empty
+  AccelSample accel;               // the last accelerometer reading before this frame
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // m/s^2, camera axes; zero = no reading yet
   double tilt_degrees = 0;                            // motor angle, positive looking up
 };

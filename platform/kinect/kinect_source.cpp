@@ -76,6 +76,7 @@ struct KinectSource::Device {
 };
 
 KinectSource::KinectSource(KinectOptions options) : options_(std::move(options)) {
+  spare_.reserve(options_.queue_frames + 2);
   thread_ = std::thread([this] { run(); });
 }
 
@@ -120,6 +121,8 @@ void KinectSource::post(SourceEvent ev) {
       if (frames >= options_.queue_frames) {
         for (auto it = queue_.begin(); it != queue_.end(); ++it)
           if (it->kind == SourceEvent::Kind::frame) {
+            // Its buffers serve a later frame.
+            if (spare_.size() < options_.queue_frames + 2) spare_.push_back(std::move(it->frame));
             queue_.erase(it);
             ++dropped_;
             break;
@@ -197,10 +200,23 @@ bool KinectSource::try_open(std::string& why) {
   return true;
 }
 
+void KinectSource::recycle(capture::DepthFrame&& frame) {
+  std::lock_guard lock(mutex_);
+  if (spare_.size() < options_.queue_frames + 2) spare_.push_back(std::move(frame));
+}
+
 void KinectSource::on_depth(const void* data, std::uint32_t timestamp) {
   SourceEvent ev;
   ev.kind = SourceEvent::Kind::frame;
+  {
+    std::lock_guard lock(mutex_);
+    if (!spare_.empty()) {
+      ev.frame = std::move(spare_.back());
+      spare_.pop_back();
+    }
+  }
   capture::DepthFrame& f = ev.frame;
+  f.arrival = std::chrono::steady_clock::now();
   f.raw.resize(capture::kDepthPixels);
   std::memcpy(f.raw.data(), data, capture::kDepthPixels * sizeof(std::uint16_t));
   for (auto& r : f.raw) r &= 0x07ff;  // 11 bits; the upper bits carry nothing
@@ -220,8 +236,12 @@ void KinectSource::on_depth(const void* data, std::uint32_t timestamp) {
   }
   f.gravity = capture::gravity_from_accel(f.accel);
   f.tilt_degrees = f.accel.tilt_half_degrees / 2.0;
-  f.rgb = std::move(rgb_);
-  rgb_.clear();
+  if (options_.rgb) {
+    f.rgb = std::move(rgb_);
+    rgb_.clear();
+  } else {
+    f.rgb.clear();
+  }
   last_frame_ = std::chrono::steady_clock::now();
   if (!streaming_) {
     streaming_ = true;

@@ -46,6 +46,9 @@ class KinectSource final : public capture::DepthSource {
   std::string describe() const override;
   // Frames dropped because the consumer fell behind.
   std::size_t dropped_frames() const;
+  // Hands a frame's buffers back once the consumer is done with it: the next frames reuse them,
+  // so a consumer that recycles what it took makes the stream allocation-free once warm.
+  void recycle(capture::DepthFrame&& frame);
 
   struct Device;  // the open libfreenect context and device (RAII), event-thread only
 
@@ -68,6 +71,7 @@ class KinectSource final : public capture::DepthSource {
   std::optional<capture::Led> led_request_;
   capture::Led led_ = capture::Led::green;
   std::string opened_serial_;
+  std::vector<capture::DepthFrame> spare_;  // recycled frames (their buffers), a few at most
 
   // Event-thread state.
   std::unique_ptr<Device> device_;
