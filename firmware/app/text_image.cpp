@@ -134,4 +134,32 @@ TextImage text_image(std::string_view text, int scale) {
   return img;
 }
 
+void draw_text(std::span<std::uint8_t> image, int width, int height, int x, int y,
+               std::string_view text, int scale, const std::uint8_t (&rgb)[3]) {
+  scale = std::max(1, scale);
+  if (image.size() < static_cast<std::size_t>(width) * static_cast<std::size_t>(height) * 3) return;
+  auto put = [&](int px, int py, const std::uint8_t* c) {
+    for (int yy = py; yy < py + scale; ++yy)
+      for (int xx = px; xx < px + scale; ++xx) {
+        if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+        const std::size_t i = (static_cast<std::size_t>(yy) * static_cast<std::size_t>(width) +
+                               static_cast<std::size_t>(xx)) *
+                              3;
+        image[i] = c[0];
+        image[i + 1] = c[1];
+        image[i + 2] = c[2];
+      }
+  };
+  const std::uint8_t shadow[3] = {0, 0, 0};
+  for (int pass = 0; pass < 2; ++pass)
+    for (std::size_t ci = 0; ci < text.size(); ++ci) {
+      const std::uint8_t* g = glyph(text[ci]);
+      for (int r = 0; r < kGlyphH; ++r)
+        for (int c = 0; c < kGlyphW; ++c)
+          if (g[r] & (0x10 >> c))
+            put(x + (static_cast<int>(ci) * kAdvance + c + (pass == 0 ? 1 : 0)) * scale,
+                y + (r + (pass == 0 ? 1 : 0)) * scale, pass == 0 ? shadow : rgb);
+    }
+}
+
 }  // namespace mimic::app

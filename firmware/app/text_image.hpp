@@ -4,6 +4,7 @@
 // punctuation; lower case is drawn as capitals, anything else as '?'), scaled by whole pixels,
 // white with a dark shadow on a translucent dark panel.
 #include <cstdint>
+#include <span>
 #include <string_view>
 #include <vector>
 
@@ -16,6 +17,12 @@ struct TextImage {
 
 // Lines split at '\n', each centred. scale >= 1 (font pixels to image pixels).
 TextImage text_image(std::string_view text, int scale);
+
+// Draws one line of `text` into an existing RGB image (width by height by 3, top row first) with
+// its top-left corner at (x, y), in `rgb` colour with a dark shadow; clipped to the image.
+// Allocates nothing (for a caption drawn into every frame of the installer view).
+void draw_text(std::span<std::uint8_t> image, int width, int height, int x, int y,
+               std::string_view text, int scale, const std::uint8_t (&rgb)[3]);
 
 // The font's 7 rows of 5 bits (bit 4 the leftmost column) for `c`.
 const std::uint8_t* glyph(char c);

@@ -54,5 +54,23 @@ TEST(TextImage, ShortLinesAreCentred) {
   EXPECT_FALSE(ink(img, middle - 2, 3 + 10 + 3));
 }
 
+TEST(TextImage, DrawsIntoAnRgbImageClipped) {
+  std::vector<std::uint8_t> rgb(40 * 10 * 3, 100);
+  const std::uint8_t yellow[3] = {250, 240, 0};
+  draw_text(rgb, 40, 10, 2, 1, "T", 1, yellow);
+  auto at = [&](int x, int y, int c) {
+    return rgb[static_cast<std::size_t>((y * 40 + x) * 3 + c)];
+  };
+  // T's bar is the first row: columns 2..6 of row 1; its stem column 4 below.
+  for (int x = 2; x < 7; ++x) EXPECT_EQ(at(x, 1, 0), 250) << x;
+  EXPECT_EQ(at(4, 5, 1), 240);
+  EXPECT_EQ(at(5, 5, 0), 0);    // the stem's shadow, one pixel right and down
+  EXPECT_EQ(at(3, 5, 0), 100);  // beside the stem: untouched
+  EXPECT_EQ(at(20, 5, 0), 100);
+  // Off the edges: clipped, nothing written out of bounds.
+  draw_text(rgb, 40, 10, 35, 8, "WWW", 2, yellow);
+  EXPECT_EQ(rgb.size(), 40u * 10u * 3u);
+}
+
 }  // namespace
 }  // namespace mimic::app
