@@ -189,6 +189,8 @@ bool KinectSource::try_open(std::string& why) {
     d->video_started = true;
   }
   freenect_set_led(dev, to_freenect(led_));
+  if (options_.tilt_degrees && freenect_set_tilt_degs(dev, *options_.tilt_degrees) < 0)
+    log::warn("kinect: cannot set the tilt to {} degrees", *options_.tilt_degrees);
   {
     std::lock_guard lock(mutex_);
     opened_serial_ = serial;

@@ -32,6 +32,9 @@ struct KinectOptions {
   std::chrono::milliseconds reopen_interval{1000};
   std::chrono::milliseconds stall_timeout{2000};  // streaming but no frame this long: lost
   std::size_t queue_frames = 8;  // frames kept when the consumer is slow (oldest dropped)
+  // The tilt motor's angle, set each time the device is opened (config [kinect] tilt; degrees,
+  // up positive, -27 .. 27); nullopt: left as it is.
+  std::optional<double> tilt_degrees;
 };
 
 class KinectSource final : public capture::DepthSource {
