@@ -1,5 +1,6 @@
 #include "firmware/app/run_stats.hpp"
 
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -71,8 +72,12 @@ CpuTimes process_cpu_times() {
   CpuTimes t;
   std::string name;
   double seconds = 0;
-  // The process's own count includes threads that have ended.
-  if (stat_seconds("/proc/self/stat", name, seconds)) t.total = seconds;
+  // The whole process, threads that have ended included (getrusage, not /proc/self/stat: under
+  // qemu-user the emulator answers that file itself, with zero times).
+  rusage usage{};
+  if (::getrusage(RUSAGE_SELF, &usage) == 0)
+    t.total = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+              static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
   std::error_code ec;
   for (const auto& task : std::filesystem::directory_iterator("/proc/self/task", ec))
     if (stat_seconds(task.path() / "stat", name, seconds) && name.starts_with("llvmpipe"))

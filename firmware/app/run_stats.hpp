@@ -26,8 +26,8 @@ class Samples {
   std::size_t count_ = 0;
 };
 
-// CPU seconds of this process's threads, by name: those Mesa's llvmpipe starts ("llvmpipe-N")
-// apart from the rest (/proc/self/task/*/stat). Zero where /proc cannot be read.
+// CPU seconds of this process (getrusage), and of the threads Mesa's llvmpipe starts
+// ("llvmpipe-N", from /proc/self/task/*/stat; zero where /proc cannot be read).
 struct CpuTimes {
   double total = 0;
   double llvmpipe = 0;

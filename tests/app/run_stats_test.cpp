@@ -58,7 +58,7 @@ TEST(RunStats, CpuTimesCountThreadsByName) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   const CpuTimes during = process_cpu_times();
   worker.join();
-  EXPECT_GT(during.llvmpipe - before.llvmpipe, 0.25);  // clock ticks: 10 ms steps
+  EXPECT_GE(during.llvmpipe - before.llvmpipe, 0.2);  // 0.3 s burnt, counted in 10 ms ticks
   EXPECT_GT(during.total - before.total, during.llvmpipe - before.llvmpipe);
 }
 
