@@ -3,3 +3,14 @@
 mimic_add_library(mimic_app
   SOURCES buttons.cpp kiosk.cpp text_image.cpp caches.cpp run_stats.cpp
   DEPS mimic_config mimic_deform mimic_core Eigen3::Eigen fmt::fmt)
+
+# mimicd, the board's program: the frame thread (scene set-up and skeleton fit), the render
+# thread and the control thread over the platform adapters.
+if(EXISTS ${PROJECT_SOURCE_DIR}/firmware/scene/scene.hpp AND
+   EXISTS ${PROJECT_SOURCE_DIR}/firmware/tracking/tracker.hpp)
+  add_executable(mimicd main.cpp daemon.cpp pipeline.cpp render_loop.cpp)
+  target_link_libraries(mimicd PRIVATE mimic_app mimic_scene mimic_tracking mimic_render
+    mimic_kinect mimic_display mimic_gpio mimic_system mimic_config mimic_core fmt::fmt
+    Threads::Threads mimic_warnings)
+  target_include_directories(mimicd PRIVATE ${PROJECT_SOURCE_DIR})
+endif()

@@ -1,5 +1,7 @@
 #include "firmware/app/caches.hpp"
 
+#include <new>
+
 #include <fmt/format.h>
 
 #include "firmware/config/validate.hpp"
@@ -58,9 +60,13 @@ CacheChoice choose_cache(const config::Character& character, const fs::path& sta
                  own, [&](const std::string& phase) {
                    if (progress) progress(character.name + ": " + phase);
                  });
-  } catch (const std::exception& e) {
+  } catch (const Error& e) {
     throw error_at(character.name, fmt::format("no usable cache ({}), and baking {} failed: {}",
                                                choice.refused, own.string(), e.what()));
+  } catch (const std::bad_alloc&) {
+    throw error_at(character.name, fmt::format("no usable cache ({}), and baking {} ran out of "
+                                               "memory",
+                                               choice.refused, own.string()));
   }
   choice.source = CacheChoice::Source::baked;
   choice.path = own;

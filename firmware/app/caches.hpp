@@ -18,7 +18,9 @@ struct CacheChoice {
   std::string refused;  // why the configured cache (and the state folder's) could not be used
 };
 
-// Called as each bake phase starts ("armadillo: eigenfields"), for the STATUS line.
+// Called as each bake phase starts ("armadillo: eigenfields"), for the STATUS line. An exception
+// it throws (other than mimic::Error) ends the bake and leaves choose_cache as it is: nothing
+// half-written stays behind.
 using CacheProgress = std::function<void(const std::string& what)>;
 
 // The state folder's cache for `character`: state_dir/caches/<name>.cache.
