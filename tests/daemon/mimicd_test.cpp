@@ -1,0 +1,450 @@
+// mimicd end to end, as the board runs it but with this machine's stand-ins: libfreenect's fakenect
+// replays a simulated visitor (`mimic simulate`), the libgpiod stand-in presses scripted buttons,
+// the offscreen surface draws (frames written to a folder), and a test notify socket plays
+// systemd. Checked: READY, STATUS and WATCHDOG on the socket; frames in which the character
+// follows the visitor and switches character at the button press (on the pictures: the two
+// characters' colours) and preset (the pose back at rest); the LED's writes; the end of the
+// recording (a lost device) turning to attract mode; SIGHUP with a bad config keeping the running
+// one; SIGTERM clean within a second; a bad config at start (exit 78); no GPIO chip or a busy
+// line (runs without buttons); a missing cache (baked into the state folder); a stalled thread
+// (no more watchdog pings).
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "firmware/core/atomic_file.hpp"
+#include "firmware/render/image.hpp"
+#include "firmware/render/image_compare.hpp"
+#include "firmware/render/png.hpp"
+#include "tests/daemon/notify_socket.hpp"
+
+namespace mimic::test {
+namespace {
+namespace fs = std::filesystem;
+using namespace std::chrono_literals;
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+
+const fs::path kBuild(MIMIC_BINARY_DIR);
+const fs::path kSource(MIMIC_SOURCE_DIR);
+const fs::path kSamples(MIMIC_SAMPLES_DIR);
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+int run_command(const std::string& command) {
+  const int raw = std::system(command.c_str());
+  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+}
+
+// The simulated visitor, made once and shared (a folder made whole or not at all).
+fs::path recording() {
+  const fs::path dir = kBuild / "tests" / "daemon" / "recording";
+  if (fs::exists(dir / "INDEX.txt")) return dir;
+  const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
+  fs::remove_all(tmp);
+  const std::string command =
+      "'" + (kBuild / "firmware/tools/mimic").string() +
+      "' simulate --bvh /usr/share/assimp/models/BVH/Boxing_Toes.bvh --frames 180 --clutter "
+      "--seed 1 --out '" +
+      tmp.string() + "' > '" + tmp.string() + ".log' 2>&1";
+  if (run_command(command) != 0) return {};
+  std::error_code ec;
+  fs::rename(tmp, dir, ec);
+  if (ec) fs::remove_all(tmp);
+  return dir;
+}
+
+struct Daemon {
+  pid_t pid = -1;
+  fs::path log;
+};
+
+// Starts mimicd with the environment of this process plus `env`.
+Daemon start(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
+             const fs::path& log) {
+  Daemon d;
+  d.log = log;
+  d.pid = ::fork();
+  if (d.pid == 0) {
+    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
+    if (env.count("WATCHDOG_USEC")) ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    const std::string exe = (kBuild / "firmware/app/mimicd").string();
+    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    ::execv(exe.c_str(), argv.data());
+    ::_exit(127);
+  }
+  return d;
+}
+
+// The exit status within `timeout`, or -1 (then the child is killed).
+int wait_exit(pid_t pid, std::chrono::milliseconds timeout) {
+  const auto end = Clock::now() + timeout;
+  while (Clock::now() < end) {
+    int raw = 0;
+    if (::waitpid(pid, &raw, WNOHANG) == pid)
+      return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
+    std::this_thread::sleep_for(5ms);
+  }
+  ::kill(pid, SIGKILL);
+  ::waitpid(pid, nullptr, 0);
+  return -1;
+}
+
+// The messages of a notify socket, gathered on a thread of their own.
+class Messages {
+ public:
+  explicit Messages(const fs::path& path) : socket_(path), thread_([this] { run(); }) {}
+  ~Messages() {
+    stop_ = true;
+    thread_.join();
+  }
+  const fs::path& path() const { return socket_.path(); }
+  std::vector<std::pair<double, std::string>> all() const {
+    std::lock_guard lock(mutex_);
+    return messages_;
+  }
+  // Seconds since the start until a message containing `what` (after `after` s), or -1.
+  double wait_for(const std::string& what, std::chrono::seconds timeout, double after = 0) const {
+    const auto end = Clock::now() + timeout;
+    while (Clock::now() < end) {
+      for (const auto& [t, m] : all())
+        if (t >= after && m.find(what) != std::string::npos) return t;
+      std::this_thread::sleep_for(20ms);
+    }
+    return -1;
+  }
+  int count(const std::string& what, double from = 0, double to = 1e9) const {
+    int n = 0;
+    for (const auto& [t, m] : all()) n += t >= from && t <= to && m.find(what) != std::string::npos;
+    return n;
+  }
+  double since_start() const {
+    return std::chrono::duration<double>(Clock::now() - start_).count();
+  }
+
+ private:
+  void run() {
+    while (!stop_)
+      if (auto m = socket_.receive(50ms)) {
+        std::lock_guard lock(mutex_);
+        messages_.emplace_back(since_start(), *m);
+      }
+  }
+  NotifySocket socket_;
+  Clock::time_point start_ = Clock::now();
+  std::atomic<bool> stop_{false};
+  mutable std::mutex mutex_;
+  std::vector<std::pair<double, std::string>> messages_;
+  std::thread thread_;
+};
+
+// The first two characters of the test's appliance: the armadillo (brown) and the diplodocus
+// (green), told apart on a frame by the colour of its saturated pixels.
+enum class Seen { armadillo, diplodocus, neither };
+Seen character_in(const render::Image& img) {
+  int brown = 0, green = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      const int r = img.at(x, y, 0), g = img.at(x, y, 1), b = img.at(x, y, 2);
+      if (r > g + 25 && g > b) ++brown;
+      if (g > r + 12 && g > b + 12) ++green;
+    }
+  const int total = img.width * img.height;
+  if (brown > total / 100 && brown > 4 * green) return Seen::armadillo;
+  if (green > total / 100 && green > 4 * brown) return Seen::diplodocus;
+  return Seen::neither;
+}
+
+struct FrameRow {
+  std::string file;
+  long presented = 0, sequence = 0;
+  int character = 0, preset = 0;
+  std::string mode;
+  bool from_depth = false;
+};
+
+std::vector<FrameRow> frames_csv(const fs::path& dir) {
+  std::vector<FrameRow> rows;
+  std::ifstream in(dir / "frames.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  while (std::getline(in, line)) {
+    std::istringstream s(line);
+    FrameRow r;
+    std::string field;
+    std::getline(s, r.file, ',');
+    std::getline(s, field, ',');
+    r.presented = std::stol(field);
+    std::getline(s, field, ',');
+    r.sequence = std::stol(field);
+    std::getline(s, field, ',');
+    r.character = std::stoi(field);
+    std::getline(s, field, ',');
+    r.preset = std::stoi(field);
+    std::getline(s, r.mode, ',');
+    std::getline(s, field, ',');
+    r.from_depth = field == "1";
+    rows.push_back(r);
+  }
+  return rows;
+}
+
+class MimicdTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (!fs::exists(kSamples / "caches" / "diplodocus.cache"))
+      GTEST_SKIP() << "no sample caches in " << kSamples << " (build sample_caches)";
+    dir_ = kBuild / "tests" / "daemon" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+
+  // The test's appliance: the armadillo and the diplodocus (each with two presets), offscreen
+  // 320x240 frames to a folder, the buttons of configs/mimic.toml with an LED.
+  fs::path write_config(const std::string& extra = "") {
+    const std::string characters = (kSource / "configs" / "characters").string();
+    const std::string text =
+        "solver = \"arap\"\n"
+        "[display]\nbackend = \"surfaceless\"\nwidth = 320\nheight = 240\nfps = 30\n"
+        "frames_dir = \"frames\"\n"
+        "[buttons]\nchip = \"gpiochip0\"\nled_line = 24\n"
+        "[[buttons.button]]\nline = 17\naction = \"next_character\"\n"
+        "long_action = \"previous_character\"\n"
+        "[[buttons.button]]\nline = 27\naction = \"next_preset\"\n"
+        "[[buttons.chord]]\nlines = [17, 27]\naction = \"installer_view\"\n"
+        "[[character]]\nfile = \"" +
+        characters +
+        "/armadillo.toml\"\npresets = [\"mirror\", \"puppet\"]\n"
+        "[[character]]\nfile = \"" +
+        characters + "/diplodocus.toml\"\npresets = [\"pegasus\", \"neck\"]\n" + extra;
+    write_file_atomic(dir_ / "mimic.toml", text);
+    return dir_ / "mimic.toml";
+  }
+
+  std::map<std::string, std::string> environment(const fs::path& socket) {
+    return {{"MIMIC_SAMPLES", kSamples.string()},
+            {"MIMIC_CACHE", (kSamples / "caches").string()},
+            {"NOTIFY_SOCKET", socket.string()},
+            {"WATCHDOG_USEC", "2000000"},
+            {"LD_LIBRARY_PATH", std::string(MIMIC_FAKENECT_DIR) + ":" + MIMIC_GPIOD_STANDIN_DIR},
+            {"MIMIC_GPIO_RECORD", (dir_ / "led.txt").string()}};
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(MimicdTest, FollowsSwitchesReloadsAndStops) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  const fs::path config = write_config();
+  // A short press of the character button at 2 s, of the preset button at 4 s (the recording
+  // lasts 6 s), with contact bounce.
+  write_file_atomic(dir_ / "buttons.txt",
+                    "chip gpiochip0 lines 32\nbounce 3 1\npress 2000 17 120\npress 4000 27 120\n");
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  env["FAKENECT_PATH"] = rec.string();
+  env["MIMIC_GPIO_SCRIPT"] = (dir_ / "buttons.txt").string();
+  const Daemon d = start({"--config", config.string(), "--state-dir", (dir_ / "state").string(),
+                          "--stats", (dir_ / "stats.json").string()},
+                         env, dir_ / "mimicd.log");
+  const double ready = notify.wait_for("READY=1", 90s);
+  ASSERT_GE(ready, 0) << read(d.log);
+  EXPECT_THAT(notify.all().front().second, HasSubstr("STATUS=armadillo / mirror"));
+  // The visitor is followed; the recording plays 6 s, then fakenect says no more (a lost
+  // device): attract mode.
+  const double visitor = notify.wait_for("a visitor", 30s, ready);
+  ASSERT_GE(visitor, 0) << read(d.log);
+  const double attract = notify.wait_for("no Kinect", 30s, visitor);
+  EXPECT_GE(attract, 0) << read(d.log);
+  std::this_thread::sleep_for(1500ms);
+
+  // SIGHUP with a broken config: refused, the kiosk goes on.
+  const std::string good = read(config);
+  write_file_atomic(config, good + "[display]\nfps = 1000\n");
+  const double before_hup = notify.since_start();
+  ::kill(d.pid, SIGHUP);
+  EXPECT_GE(notify.wait_for("READY=1", 20s, before_hup), 0) << read(d.log);
+  EXPECT_GE(notify.count("RELOADING=1", before_hup), 1);
+  std::this_thread::sleep_for(1500ms);
+  EXPECT_EQ(::kill(d.pid, 0), 0) << "mimicd died after a bad reload:\n" << read(d.log);
+  const double after_hup = notify.since_start();
+  EXPECT_GE(notify.count("WATCHDOG=1", after_hup - 1.4, after_hup), 1) << "no pings after a reload";
+
+  // SIGTERM: clean, within a second.
+  const auto term = Clock::now();
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0) << read(d.log);
+  EXPECT_LT(Clock::now() - term, 1s);
+  const std::string log = read(d.log);
+  EXPECT_THAT(log, HasSubstr("reload refused, the running configuration stays"));
+  EXPECT_THAT(log, HasSubstr("'fps' is 1000"));
+  EXPECT_THAT(log, HasSubstr("button line 17 short: next_character"));
+  EXPECT_THAT(log, HasSubstr("now diplodocus / pegasus"));
+  EXPECT_THAT(log, HasSubstr("button line 27 short: next_preset"));
+  EXPECT_THAT(log, HasSubstr("now diplodocus / neck"));
+  EXPECT_THAT(log, HasSubstr("SIGTERM: stopping"));
+  EXPECT_GE(notify.count("STOPPING=1"), 1);
+
+  // The watchdog was pinged all along (2 s period: a ping a second).
+  EXPECT_GE(notify.count("WATCHDOG=1"), static_cast<int>(after_hup - ready) - 2);
+  EXPECT_GE(notify.count("STATUS="), 3);
+
+  // The frames, read against frames.csv: the right character on each picture, switched near the
+  // press; the visitor followed (tracking frames, and poses that change).
+  const std::vector<FrameRow> rows = frames_csv(dir_ / "frames");
+  ASSERT_GT(rows.size(), 100u) << read(d.log);
+  int first_diplodocus = -1, first_neck = -1, tracking = 0, wrong = 0;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const FrameRow& r = rows[i];
+    tracking += r.mode == "tracking";
+    if (r.character == 1 && first_diplodocus < 0) first_diplodocus = static_cast<int>(i);
+    if (r.character == 1 && r.preset == 1 && first_neck < 0) first_neck = static_cast<int>(i);
+    if (i % 5 == 0 ||
+        (first_diplodocus >= 0 && i < static_cast<std::size_t>(first_diplodocus) + 3)) {
+      const render::Image img = render::read_png(dir_ / "frames" / r.file);
+      const Seen seen = character_in(img);
+      if (seen != (r.character == 0 ? Seen::armadillo : Seen::diplodocus)) ++wrong;
+    }
+  }
+  EXPECT_EQ(wrong, 0) << "frames whose picture is not the character frames.csv says";
+  ASSERT_GT(first_diplodocus, 0);
+  // The press was released at about 2.12 s after the chip opened; frames come at 30 a second.
+  EXPECT_NEAR(first_diplodocus, 64, 20);
+  ASSERT_GT(first_neck, first_diplodocus);
+  EXPECT_NEAR(first_neck - first_diplodocus, 60, 20);
+  EXPECT_GT(tracking, 60) << "the visitor was followed in too few frames";
+  // The character moves with the visitor: tracked frames a second apart differ.
+  int moved = 0, pairs = 0;
+  for (std::size_t i = 0; i + 30 < rows.size(); i += 15) {
+    if (rows[i].mode != "tracking" || rows[i + 30].mode != "tracking" ||
+        rows[i].character != rows[i + 30].character)
+      continue;
+    ++pairs;
+    const auto a = render::read_png(dir_ / "frames" / rows[i].file);
+    const auto b = render::read_png(dir_ / "frames" / rows[i + 30].file);
+    moved += render::compare_images(a, b).ssim < 0.995;
+  }
+  EXPECT_GT(pairs, 2);
+  EXPECT_GE(moved, pairs - 1);
+  // The end of the recording: attract mode in the last frames.
+  EXPECT_EQ(rows.back().mode, "attract");
+
+  // The LED: set at the start, then blinking and lit as the states changed.
+  const std::string led = read(dir_ / "led.txt");
+  EXPECT_GT(std::count(led.begin(), led.end(), '\n'), 4) << led;
+  const std::string stats = read(dir_ / "stats.json");
+  EXPECT_THAT(stats, HasSubstr("\"latency_ms\": {\"count\": "));
+}
+
+TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
+  const fs::path config = write_config("[kinect]\ntilt = 90\n");
+  Messages notify(dir_ / "notify");
+  const Daemon d =
+      start({"--config", config.string()}, environment(notify.path()), dir_ / "mimicd.log");
+  EXPECT_EQ(wait_exit(d.pid, 30s), 78);
+  const std::string log = read(d.log);
+  EXPECT_THAT(log, HasSubstr(config.string() + ":"));
+  EXPECT_THAT(log, HasSubstr("'tilt' is 90 (expected a number in [-27, 27])"));
+  EXPECT_EQ(notify.count("READY=1"), 0);
+}
+
+// No chip, or a button line another program holds: the kiosk runs without buttons and says so
+// once.
+class WithoutButtons : public MimicdTest, public ::testing::WithParamInterface<const char*> {};
+
+TEST_P(WithoutButtons, RunsAndSaysSoOnce) {
+  const fs::path config = write_config();
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  if (std::string(GetParam()) != "none") {
+    write_file_atomic(dir_ / "buttons.txt", GetParam());
+    env["MIMIC_GPIO_SCRIPT"] = (dir_ / "buttons.txt").string();
+  }
+  env["FAKENECT_PATH"] = (dir_ / "no-recording").string();  // no Kinect either
+  const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
+  EXPECT_GE(notify.wait_for("READY=1", 90s), 0) << read(d.log);
+  std::this_thread::sleep_for(6s);  // past the first retry
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0);
+  const std::string log = read(d.log);
+  std::size_t said = 0;
+  for (std::size_t at = 0; (at = log.find("running without buttons", at)) != std::string::npos;
+       ++at)
+    ++said;
+  EXPECT_EQ(said, 1u) << log;
+}
+
+INSTANTIATE_TEST_SUITE_P(Gpio, WithoutButtons,
+                         ::testing::Values("none", "chip gpiochip0\nbusy 27 power-key\n"),
+                         [](const auto& info) {
+                           return std::string(info.param) == "none" ? "NoChip" : "BusyLine";
+                         });
+
+TEST_F(MimicdTest, AMissingCacheIsBakedIntoTheStateFolder) {
+  const fs::path config = write_config();
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  env["MIMIC_CACHE"] = (dir_ / "no-caches").string();
+  env["FAKENECT_PATH"] = (dir_ / "no-recording").string();
+  const Daemon d = start({"--config", config.string(), "--state-dir", (dir_ / "state").string()},
+                         env, dir_ / "mimicd.log");
+  EXPECT_GE(notify.wait_for("READY=1", 120s), 0) << read(d.log);
+  EXPECT_GE(notify.count("STATUS=baking armadillo"), 1);
+  EXPECT_GE(notify.count("EXTEND_TIMEOUT_USEC="), 1);
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0);
+  EXPECT_TRUE(fs::exists(dir_ / "state" / "caches" / "armadillo.cache"));
+  EXPECT_TRUE(fs::exists(dir_ / "state" / "caches" / "diplodocus.cache"));
+  EXPECT_THAT(read(d.log), HasSubstr("the shipped cache cannot be used"));
+}
+
+TEST_F(MimicdTest, AStalledThreadStopsTheWatchdogPings) {
+  const fs::path config = write_config();
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  env["FAKENECT_PATH"] = (dir_ / "no-recording").string();
+  env["MIMIC_STALL"] = "render:4";
+  const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
+  const double ready = notify.wait_for("READY=1", 90s);
+  ASSERT_GE(ready, 0) << read(d.log);
+  std::this_thread::sleep_for(9s);
+  const double now = notify.since_start();
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0);
+  // Pings at first (a second apart), none in the last seconds.
+  EXPECT_GE(notify.count("WATCHDOG=1", 0, ready + 3), 1);
+  EXPECT_EQ(notify.count("WATCHDOG=1", now - 3, now), 0) << read(d.log);
+  EXPECT_THAT(read(d.log), HasSubstr("the render thread has not moved"));
+}
+
+}  // namespace
+}  // namespace mimic::test
