@@ -1,0 +1,17 @@
+# What the package ships. The sample caches baked on the build host load on every build's
+# architecture (the cross presets run this under qemu-user). The .deb (target `deb`) as an
+# installer gets it: its files and control data, and an install, reinstall, remove and purge in a
+# scratch root (dpkg --root, chrootless maintainer scripts).
+mimic_add_test(test_sample_caches
+  SOURCES sample_caches_test.cpp
+  DEPS mimic_deform)
+add_dependencies(test_sample_caches sample_caches)
+
+if(TARGET mimicd)
+  mimic_add_test(test_package
+    SOURCES package_test.cpp
+    TIMEOUT 300)
+  add_dependencies(test_package deb)
+  target_compile_definitions(test_package PRIVATE
+    MIMIC_DEB="${MIMIC_DEB}" MIMIC_DEB_ARCH="${mimic_deb_arch}")
+endif()
