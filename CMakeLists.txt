@@ -24,14 +24,15 @@ include(MimicDependencies)
 # Modules, then the adapters that implement their interfaces, then the programs that link both.
 add_subdirectory(firmware)
 add_subdirectory(platform)
+add_subdirectory(firmware/app)  # mimicd, the board's program
 if(MIMIC_HOST_TOOLS)
   add_subdirectory(firmware/tools)
 endif()
 include(MimicSamples)
+include(MimicInstall)  # before the tests: tests/package installs the .deb it makes
 if(MIMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
 
-include(MimicInstall)
 mimic_require_warnings()

@@ -2,3 +2,5 @@
 # link the modules whose interfaces they implement; the programs link the adapters they use.
 add_subdirectory(kinect)
 add_subdirectory(display)
+add_subdirectory(gpio)
+add_subdirectory(system)

@@ -35,7 +35,6 @@
 #include "firmware/scene/scene.hpp"
 #include "firmware/tools/support_solver.hpp"
 #include "firmware/simulate/scene.hpp"
-#include "firmware/simulate/scene.hpp"
 #include "firmware/simulate/truth_csv.hpp"
 #include "platform/display/offscreen_surface.hpp"
 

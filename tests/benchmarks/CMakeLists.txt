@@ -22,3 +22,11 @@ mimic_add_benchmark(render DEPS mimic_deform_bake mimic_render mimic_display mim
 mimic_add_benchmark(simulate DEPS mimic_simulate mimic_capture mimic_geometry)
 mimic_add_benchmark(solver DEPS mimic_deform_quality mimic_deform_bake mimic_deform_runtime
                                 mimic_geometry)
+# The daemon's benchmark runs mimicd under fakenect on recordings the host tool simulates.
+if(TARGET mimicd AND MIMIC_HOST_TOOLS)
+  mimic_add_benchmark(daemon DEPS)
+  add_dependencies(bench_daemon mimicd mimic sample_caches)
+  target_compile_definitions(bench_daemon PRIVATE
+    MIMIC_BINARY_DIR="${CMAKE_BINARY_DIR}" MIMIC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    MIMIC_FAKENECT_DIR="${FREENECT_LIBDIR}/fakenect")
+endif()
