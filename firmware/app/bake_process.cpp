@@ -104,7 +104,8 @@ struct Child {
   int wait() {
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0) {
-      if (errno != EINTR) throw Error(fmt::format("waiting for the bake: {}", std::strerror(errno)));
+      if (errno != EINTR)
+        throw Error(fmt::format("waiting for the bake: {}", std::strerror(errno)));
     }
     pid = -1;
     return status;
@@ -123,7 +124,8 @@ void run(const fs::path& program, const fs::path& mesh, const fs::path& out,
                   const_cast<char*>(o.c_str()), nullptr};
   Child child;
   child.out = out;
-  if (const int rc = ::posix_spawn(&child.pid, p.c_str(), &sa.actions, &attributes.attr, argv, environ);
+  if (const int rc =
+          ::posix_spawn(&child.pid, p.c_str(), &sa.actions, &attributes.attr, argv, environ);
       rc != 0) {
     child.pid = -1;
     throw error_at(p, fmt::format("cannot start the bake program: {}", std::strerror(rc)));
@@ -169,9 +171,9 @@ void run(const fs::path& program, const fs::path& mesh, const fs::path& out,
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) remove_partial(out);
   while (!reason.empty() && (reason.back() == '\n' || reason.back() == ' ')) reason.pop_back();
   if (WIFSIGNALED(status))
-    throw error_at(p, fmt::format("the bake was killed by signal {} ({}){}", WTERMSIG(status),
-                                  strsignal(WTERMSIG(status)),
-                                  reason.empty() ? "" : ": " + reason));
+    throw error_at(p,
+                   fmt::format("the bake was killed by signal {} ({}){}", WTERMSIG(status),
+                               strsignal(WTERMSIG(status)), reason.empty() ? "" : ": " + reason));
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw error_at(p, fmt::format("the bake failed (exit status {}): {}", WEXITSTATUS(status),
                                   reason.empty() ? "no reason given" : reason));

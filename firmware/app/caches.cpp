@@ -1,6 +1,5 @@
 #include "firmware/app/caches.hpp"
 
-
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
@@ -47,8 +46,7 @@ CacheChoice choose_cache(const config::Character& character, const fs::path& sta
     }
     if (fs::exists(own)) choice.refused += "; " + why;
   }
-  if (!baker)
-    throw error_at(character.name, fmt::format("no usable cache ({})", choice.refused));
+  if (!baker) throw error_at(character.name, fmt::format("no usable cache ({})", choice.refused));
   try {
     fs::create_directories(own.parent_path());
     baker(character.mesh, own, [&](const std::string& phase) {

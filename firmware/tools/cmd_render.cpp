@@ -20,8 +20,8 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/config/config.hpp"
-#include "firmware/core/atomic_file.hpp"
 #include "firmware/config/handle_regions.hpp"
+#include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
@@ -33,9 +33,9 @@
 #include "firmware/render/png.hpp"
 #include "firmware/render/renderer.hpp"
 #include "firmware/scene/scene.hpp"
-#include "firmware/tools/support_solver.hpp"
 #include "firmware/simulate/scene.hpp"
 #include "firmware/simulate/truth_csv.hpp"
+#include "firmware/tools/support_solver.hpp"
 #include "platform/display/offscreen_surface.hpp"
 
 namespace mimic::tools {

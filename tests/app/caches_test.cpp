@@ -50,8 +50,8 @@ TEST_F(Caches, TheConfiguredCacheWhenFresh) {
 
 TEST_F(Caches, MissingIsBakedIntoTheStateFolderThenReused) {
   std::vector<std::string> progress;
-  const CacheChoice baked =
-      choose_cache(character_, state(), baker(), [&](const std::string& p) { progress.push_back(p); });
+  const CacheChoice baked = choose_cache(character_, state(), baker(),
+                                         [&](const std::string& p) { progress.push_back(p); });
   EXPECT_EQ(baked.source, CacheChoice::Source::baked);
   EXPECT_EQ(baked.path, state() / "caches" / "blob.cache");
   EXPECT_THAT(baked.refused, HasSubstr("no such file"));

@@ -64,10 +64,11 @@ class CmdRender : public ::testing::Test {
   fs::path dir_;
 };
 
+// truth.csv version 2 (simulate/truth_csv.hpp), as `mimic simulate` writes it.
 std::string header() {
-  std::string h = "frame,timestamp";
+  std::string h = "frame,timestamp,person,in_view";
   for (const auto& name : kJointNames) h += fmt::format(",{0}_x,{0}_y,{0}_z", name);
-  return h + "\n";
+  return h + ",visible\n";
 }
 
 // A visitor standing 2.5 m from the sensor, arms down; `raise` (0..1) lifts their right arm
@@ -86,9 +87,10 @@ std::string skeleton_line(int frame, double raise) {
     joints[j][0] = 180 + length * std::cos(angle) * 0.9;
     joints[j][1] = 300 + length * std::sin(angle);
   }
-  std::string line = fmt::format("{},{}", frame, 1000000 + 2000000 * frame);
+  // The visitor (person 0), in view, every joint visible.
+  std::string line = fmt::format("{},{},0,1", frame, 1000000 + 2000000 * frame);
   for (const auto& p : joints) line += fmt::format(",{:.1f},{:.1f},{:.1f}", p[0], p[1], p[2]);
-  return line + "\n";
+  return line + "," + std::string(kJointCount, '1') + "\n";
 }
 
 const std::string kArmadillo = std::string(MIMIC_SOURCE_DIR) + "/configs/characters/armadillo.toml";
@@ -98,22 +100,23 @@ TEST_F(CmdRender, BadTruthLineNamesFileAndLine) {
   const ToolRun r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, csv.string(),
                                     (dir_ / "frames").string()));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(csv.string() + ":3: expected 62 comma-separated values"),
+  EXPECT_NE(r.output.find(csv.string() + ":3: expected 65 comma-separated columns"),
             std::string::npos)
       << r.output;
 }
 
 TEST_F(CmdRender, BadTruthValueNamesTheJointColumn) {
   std::string line = skeleton_line(1, 0);
-  // Field 24 (0-based) is HandLeft_y: frame, timestamp, 7 joints x y z, then HandLeft_x.
+  // Field 26 (0-based) is HandLeft_y: frame, timestamp, person, in_view, 7 joints x y z, then
+  // HandLeft_x.
   std::size_t at = 0;
-  for (int commas = 0; commas < 24; ++commas) at = line.find(',', at) + 1;
+  for (int commas = 0; commas < 26; ++commas) at = line.find(',', at) + 1;
   line.replace(at, line.find(',', at) - at, "12.5mm");
   const fs::path csv = write("truth.csv", header() + skeleton_line(0, 0) + line);
   const ToolRun r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, csv.string(),
                                     (dir_ / "frames").string()));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(csv.string() + ":3: HandLeft_y: expected a coordinate in mm"),
+  EXPECT_NE(r.output.find(csv.string() + ":3: column 27 (HandLeft_y): expected a coordinate in mm"),
             std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("'12.5mm'"), std::string::npos) << r.output;
@@ -124,18 +127,19 @@ TEST_F(CmdRender, BadTruthHeaderAndOrder) {
   ToolRun r = run(
       fmt::format("render {} --truth {} -o {}/", kArmadillo, bad_header.string(), dir_.string()));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(bad_header.string() + ":1: expected the header"), std::string::npos)
+  EXPECT_NE(r.output.find(bad_header.string() + ":1: expected truth.csv's header"),
+            std::string::npos)
       << r.output;
   const fs::path order = write("order.csv", header() + skeleton_line(4, 0) + skeleton_line(2, 0));
   r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, order.string(), dir_.string()));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(order.string() + ":3: frame: frame 2 does not follow frame 4"),
+  EXPECT_NE(r.output.find(order.string() + ":3: column 1 (frame): frame 2 after frame 4"),
             std::string::npos)
       << r.output;
   const fs::path empty = write("empty.csv", header());
   r = run(fmt::format("render {} --truth {} -o {}/", kArmadillo, empty.string(), dir_.string()));
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find("no frame follows"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("the header is there but no row follows"), std::string::npos) << r.output;
 }
 
 TEST_F(CmdRender, BadArguments) {
