@@ -3,10 +3,14 @@
 mimic_add_test(test_tracking
   SOURCES floor_test.cpp scene_test.cpp user_choice_test.cpp tracker_test.cpp measures_test.cpp
   DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
-# Its own binary: it replaces the global operator new to count allocations.
-mimic_add_test(test_tracking_allocation
-  SOURCES allocation_test.cpp
-  DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
+# Its own binary: it replaces the global operator new to count allocations. The sanitizers
+# replace the allocator themselves (and GCC's mismatched-new-delete check fires on the pair under
+# their -O1): the counting one would fight theirs.
+if(NOT MIMIC_SANITIZE AND NOT MIMIC_SANITIZE_THREAD)
+  mimic_add_test(test_tracking_allocation
+    SOURCES allocation_test.cpp
+    DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
+endif()
 # `mimic track` run as an installer runs it, on a short recording it simulates first.
 if(MIMIC_HOST_TOOLS)
   mimic_add_test(track_tool_test
