@@ -261,7 +261,8 @@ struct ReloadResult {
 };
 
 // MIMIC_STALL=frame:SECONDS or render:SECONDS: that thread hangs on purpose after SECONDS (the
-// watchdog's test); anything else is ignored with a warning.
+// watchdog's test): the frame thread counts from its start, the render thread from its first
+// frame shown; anything else is ignored with a warning.
 struct Stall {
   double frame = -1, render = -1;
 };
@@ -354,14 +355,18 @@ int run_daemon(const DaemonOptions& options) {
   Pipeline pipeline(std::move(stage), source, packets);
   render.start();
   pipeline.start();
+  const auto threads_started = Clock::now();
 
   auto panel = std::make_unique<ButtonPanel>(appliance.buttons);
   if (!appliance.buttons.configured) log::info("no [buttons] in the configuration");
   const auto watchdog = notify.watchdog_interval();
   Clock::time_point last_ping = started, last_status_time{};
   std::uint64_t pipeline_beats = 0, render_beats = 0;
-  Clock::time_point pipeline_moved = started, render_moved = started;
-  bool ready = false, stuck_said = false;
+  Clock::time_point pipeline_moved = threads_started, render_moved = threads_started;
+  // systemd arms the watchdog once start-up is complete (READY): pings, and the judgement of
+  // a stalled thread, begin there. Before it, the first display open and frame (EGL set-up and
+  // shader compiles, seconds on a loaded board) fall under TimeoutStartSec instead.
+  bool ready = false, running = false, stuck_said = false;
   Clock::time_point switching_until{};
   std::string last_status;
   std::optional<std::future<ReloadResult>> reload;
@@ -404,7 +409,9 @@ int run_daemon(const DaemonOptions& options) {
       }
     }
     if (stop) break;
-    panel->maintain(now);
+    // The buttons open once the kiosk is ready (a frame shown, READY): a press before that would
+    // act on a picture nobody has seen yet.
+    if (running) panel->maintain(now);
 
     for (const ButtonFire& f : fired) {
       log::info("button {}", f.describe());
@@ -430,7 +437,7 @@ int run_daemon(const DaemonOptions& options) {
         log::set_threshold(level_of(r.appliance.logging.level));
         pipeline.replace(std::move(r.stage));
         panel = std::make_unique<ButtonPanel>(r.appliance.buttons);
-        panel->maintain(now);
+        if (running) panel->maintain(now);
         appliance = std::move(r.appliance);
       }
       last_status.clear();  // READY again with the status (systemd left the reloading state)
@@ -448,10 +455,11 @@ int run_daemon(const DaemonOptions& options) {
       mode = KioskMode::switching;
     panel->led(led_lit(led_pattern(mode, pipeline.kinect_present()), monotonic_ns()));
 
-    // READY once a frame is shown (or after 5 s without a display), then the STATUS line when
-    // it changed, at most once a second.
-    const bool due =
-        !ready ? (render.presented() > 0 || now - started > 5s) : now - last_status_time >= 1s;
+    // READY once a frame is shown (or 5 s after the threads started without a display: the
+    // start-up's bakes do not count), then the STATUS line when it changed, at most once a
+    // second.
+    const bool due = !ready ? (render.presented() > 0 || now - threads_started > 5s)
+                            : now - last_status_time >= 1s;
     if (due) {
       const Pipeline::Names names = pipeline.names();
       const std::string line =
@@ -460,6 +468,8 @@ int run_daemon(const DaemonOptions& options) {
       if (!ready) {
         notify.ready(line);
         ready = true;
+        if (!running) last_ping = now;  // the first ping half a period after READY
+        running = true;
         log::info("ready: {}", line);
       } else if (line != last_status) {
         notify.status(line);
@@ -477,7 +487,7 @@ int run_daemon(const DaemonOptions& options) {
       render_beats = render.heartbeat().read();
       render_moved = now;
     }
-    if (watchdog && now - last_ping >= *watchdog / 2) {
+    if (watchdog && running && now - last_ping >= *watchdog / 2) {
       const auto still = std::max(now - pipeline_moved, now - render_moved);
       if (still < *watchdog / 2) {
         notify.watchdog();

@@ -96,10 +96,12 @@ void RenderLoop::run() {
   }
   fps_since_ = Clock::now();
   std::array<render::Overlay, 2> overlays;
-  const auto started = Clock::now();
+  // The first frame shown (then the daemon says READY and opens the buttons): MIMIC_STALL's
+  // clock counts from it.
+  Clock::time_point first_shown{};
   while (!stop_) {
-    if (stall_after_ >= 0 &&
-        std::chrono::duration<double>(Clock::now() - started).count() > stall_after_) {
+    if (stall_after_ >= 0 && first_shown != Clock::time_point{} &&
+        std::chrono::duration<double>(Clock::now() - first_shown).count() > stall_after_) {
       log::warn("render thread: stalling on purpose (MIMIC_STALL)");
       while (!stop_) std::this_thread::sleep_for(std::chrono::milliseconds(50));
       break;
@@ -173,6 +175,7 @@ void RenderLoop::run() {
       }
       if (!display_present_.exchange(true) && presented_ > 0) log::info("display: back");
       const std::uint64_t presented = ++presented_;
+      if (presented == 1) first_shown = done;
       presented_key_ = p.character_key;
       if (write_frames &&
           (presented - 1) % static_cast<std::uint64_t>(display_.frames_every) == 0) {

@@ -26,7 +26,8 @@ class RenderLoop {
   // latency: a frame's arrival to its submission (ms); render: the renderer's own time a frame
   // (ms; with llvmpipe, its raster time).
   // stall_after: fault injection for the watchdog's test (MIMIC_STALL=render:SECONDS): the
-  // thread stops moving this long after it started; < 0: never.
+  // thread stops moving this long after its first frame was shown (when the daemon says READY
+  // and the watchdog starts), however long the display took to open; < 0: never.
   RenderLoop(const config::Display& display, LatestSlot<FramePacket>& packets, Samples& latency,
              Samples& render, double stall_after = -1);
   ~RenderLoop();
