@@ -92,12 +92,12 @@ void RenderLoop::run() {
     std::error_code ec;
     std::filesystem::create_directories(display_.frames_dir, ec);
     frames_csv.open(display_.frames_dir / "frames.csv", std::ios::trunc);
-    frames_csv << "file,presented,sequence,character,preset,mode,from_depth\n";
+    frames_csv << "file,presented,sequence,character,preset,mode,from_depth,time_ms\n";
   }
   fps_since_ = Clock::now();
   std::array<render::Overlay, 2> overlays;
-  // The first frame shown (then the daemon says READY and opens the buttons): MIMIC_STALL's
-  // clock counts from it.
+  // The first frame shown (then the daemon says READY and opens the buttons): frames.csv's
+  // time_ms and MIMIC_STALL's clock count from it.
   Clock::time_point first_shown{};
   while (!stop_) {
     if (stall_after_ >= 0 && first_shown != Clock::time_point{} &&
@@ -181,9 +181,9 @@ void RenderLoop::run() {
           (presented - 1) % static_cast<std::uint64_t>(display_.frames_every) == 0) {
         const std::string file = fmt::format("frame_{:06d}.png", written_);
         render::write_png(display_.frames_dir / file, render::read_pixels(renderer->last_target()));
-        frames_csv << fmt::format("{},{},{},{},{},{},{}\n", file, presented, p.sequence,
+        frames_csv << fmt::format("{},{},{},{},{},{},{},{:.0f}\n", file, presented, p.sequence,
                                   p.character_index, p.preset_index, mode_name(p.mode),
-                                  p.from_depth ? 1 : 0)
+                                  p.from_depth ? 1 : 0, ms_between(first_shown, done))
                    << std::flush;
         ++written_;
       }

@@ -4,7 +4,9 @@
 // view in a corner, the attract hint), and presents it (a page flip on vsync on the board). A
 // display that is missing or goes away is retried with back-off, said once per change of state;
 // frames go on being made meanwhile. With config [display] frames_dir, every Nth frame is also
-// written there as a PNG, listed in frames.csv.
+// written there as a PNG, listed in frames.csv (file, presented, sequence, character, preset,
+// mode, from_depth, time_ms: when it was presented, in milliseconds after the first frame was;
+// the daemon says READY and opens the buttons just after that first frame).
 #include <atomic>
 #include <chrono>
 #include <memory>
