@@ -40,11 +40,14 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
+using ::testing::Not;
 using Clock = std::chrono::steady_clock;
 
 const fs::path kBuild(MIMIC_BINARY_DIR);
 const fs::path kSource(MIMIC_SOURCE_DIR);
 const fs::path kSamples(MIMIC_SAMPLES_DIR);
+// The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them.
+constexpr std::chrono::seconds kWatchdogPeriod(4);
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -58,15 +61,15 @@ int run_command(const std::string& command) {
   return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
 }
 
-// The simulated visitor, made once and shared (a folder made whole or not at all).
+// The simulated visitor (10 s), made once and shared (a folder made whole or not at all).
 fs::path recording() {
-  const fs::path dir = kBuild / "tests" / "daemon" / "recording";
+  const fs::path dir = kBuild / "tests" / "daemon" / "visitor_10s";
   if (fs::exists(dir / "INDEX.txt")) return dir;
   const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
   fs::remove_all(tmp);
   const std::string command =
       "'" + (kBuild / "firmware/tools/mimic").string() +
-      "' simulate --bvh /usr/share/assimp/models/BVH/Boxing_Toes.bvh --frames 180 --clutter "
+      "' simulate --bvh /usr/share/assimp/models/BVH/Boxing_Toes.bvh --frames 300 --clutter "
       "--seed 1 --out '" +
       tmp.string() + "' > '" + tmp.string() + ".log' 2>&1";
   if (run_command(command) != 0) return {};
@@ -88,6 +91,7 @@ Daemon start(const std::vector<std::string>& args, const std::map<std::string, s
   d.log = log;
   d.pid = ::fork();
   if (d.pid == 0) {
+    if (!env.count("FAKENECT_PATH")) ::unsetenv("FAKENECT_PATH");
     for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
     if (env.count("WATCHDOG_USEC")) ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -188,6 +192,7 @@ struct FrameRow {
   int character = 0, preset = 0;
   std::string mode;
   bool from_depth = false;
+  double time_ms = 0;  // after the first frame
 };
 
 std::vector<FrameRow> frames_csv(const fs::path& dir) {
@@ -211,6 +216,8 @@ std::vector<FrameRow> frames_csv(const fs::path& dir) {
     std::getline(s, r.mode, ',');
     std::getline(s, field, ',');
     r.from_depth = field == "1";
+    std::getline(s, field, ',');
+    r.time_ms = std::stod(field);
     rows.push_back(r);
   }
   return rows;
@@ -249,13 +256,21 @@ class MimicdTest : public ::testing::Test {
     return dir_ / "mimic.toml";
   }
 
+  // The real libfreenect (no Kinect on this machine: "no Kinect attached") and the libgpiod
+  // stand-in. Not fakenect: pointed at a folder without INDEX.txt it calls exit(1) from the
+  // Kinect adapter's thread, which is fakenect's behaviour, not a missing Kinect.
   std::map<std::string, std::string> environment(const fs::path& socket) {
     return {{"MIMIC_SAMPLES", kSamples.string()},
             {"MIMIC_CACHE", (kSamples / "caches").string()},
             {"NOTIFY_SOCKET", socket.string()},
-            {"WATCHDOG_USEC", "2000000"},
-            {"LD_LIBRARY_PATH", std::string(MIMIC_FAKENECT_DIR) + ":" + MIMIC_GPIOD_STANDIN_DIR},
+            {"WATCHDOG_USEC", std::to_string(kWatchdogPeriod.count() * 1'000'000)},
+            {"LD_LIBRARY_PATH", MIMIC_GPIOD_STANDIN_DIR},
             {"MIMIC_GPIO_RECORD", (dir_ / "led.txt").string()}};
+  }
+  // ... and with fakenect first on the library path replaying `recording` instead.
+  static void replay(std::map<std::string, std::string>& env, const fs::path& recording) {
+    env["FAKENECT_PATH"] = recording.string();
+    env["LD_LIBRARY_PATH"] = std::string(MIMIC_FAKENECT_DIR) + ":" + env["LD_LIBRARY_PATH"];
   }
 
   fs::path dir_;
@@ -265,39 +280,47 @@ TEST_F(MimicdTest, FollowsSwitchesReloadsAndStops) {
   const fs::path rec = recording();
   ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
   const fs::path config = write_config();
-  // A short press of the character button at 2 s, of the preset button at 4 s (the recording
-  // lasts 6 s), with contact bounce.
+  // A short press of the character button at 2 s, of the preset button at 4 s (after the buttons
+  // opened: the kiosk's first frame), with contact bounce. A short press fires on its release.
   write_file_atomic(dir_ / "buttons.txt",
                     "chip gpiochip0 lines 32\nbounce 3 1\npress 2000 17 120\npress 4000 27 120\n");
+  constexpr double kCharacterPress = 2120, kPresetPress = 4120;  // ms: the releases
   Messages notify(dir_ / "notify");
   auto env = environment(notify.path());
-  env["FAKENECT_PATH"] = rec.string();
+  replay(env, rec);
   env["MIMIC_GPIO_SCRIPT"] = (dir_ / "buttons.txt").string();
   const Daemon d = start({"--config", config.string(), "--state-dir", (dir_ / "state").string(),
                           "--stats", (dir_ / "stats.json").string()},
                          env, dir_ / "mimicd.log");
   const double ready = notify.wait_for("READY=1", 90s);
   ASSERT_GE(ready, 0) << read(d.log);
-  EXPECT_THAT(notify.all().front().second, HasSubstr("STATUS=armadillo / mirror"));
-  // The visitor is followed; the recording plays 6 s, then fakenect says no more (a lost
+  // READY is the first message (systemd arms the watchdog there: no ping before it), with the
+  // status line.
+  EXPECT_THAT(notify.all().front().second, HasSubstr("READY=1\nSTATUS=armadillo / mirror"));
+  // The visitor is followed; the recording plays 10 s, then fakenect says no more (a lost
   // device): attract mode.
-  const double visitor = notify.wait_for("a visitor", 30s, ready);
+  const double visitor = notify.wait_for("a visitor", 60s, ready);
   ASSERT_GE(visitor, 0) << read(d.log);
-  const double attract = notify.wait_for("no Kinect", 30s, visitor);
+  const double attract = notify.wait_for("no Kinect", 60s, visitor);
   EXPECT_GE(attract, 0) << read(d.log);
   std::this_thread::sleep_for(1500ms);
 
-  // SIGHUP with a broken config: refused, the kiosk goes on.
+  // SIGHUP with a configuration that reads but fails the checks: refused, the kiosk goes on.
   const std::string good = read(config);
-  write_file_atomic(config, good + "[display]\nfps = 1000\n");
+  std::string bad = good;
+  const std::size_t fps = bad.find("fps = 30\n");
+  ASSERT_NE(fps, std::string::npos) << good;
+  bad.replace(fps, 9, "fps = 1000\n");
+  write_file_atomic(config, bad);
   const double before_hup = notify.since_start();
   ::kill(d.pid, SIGHUP);
-  EXPECT_GE(notify.wait_for("READY=1", 20s, before_hup), 0) << read(d.log);
+  const double reloaded = notify.wait_for("READY=1", 30s, before_hup);
+  EXPECT_GE(reloaded, 0) << read(d.log);
   EXPECT_GE(notify.count("RELOADING=1", before_hup), 1);
-  std::this_thread::sleep_for(1500ms);
+  EXPECT_GE(notify.wait_for("WATCHDOG=1", 3 * kWatchdogPeriod, reloaded), 0)
+      << "no pings after a reload";
   EXPECT_EQ(::kill(d.pid, 0), 0) << "mimicd died after a bad reload:\n" << read(d.log);
-  const double after_hup = notify.since_start();
-  EXPECT_GE(notify.count("WATCHDOG=1", after_hup - 1.4, after_hup), 1) << "no pings after a reload";
+  const double before_term = notify.since_start();
 
   // SIGTERM: clean, within a second.
   const auto term = Clock::now();
@@ -312,45 +335,68 @@ TEST_F(MimicdTest, FollowsSwitchesReloadsAndStops) {
   EXPECT_THAT(log, HasSubstr("button line 27 short: next_preset"));
   EXPECT_THAT(log, HasSubstr("now diplodocus / neck"));
   EXPECT_THAT(log, HasSubstr("SIGTERM: stopping"));
+  EXPECT_THAT(log, Not(HasSubstr("has not moved"))) << "a thread was taken for stalled";
   EXPECT_GE(notify.count("STOPPING=1"), 1);
 
-  // The watchdog was pinged all along (2 s period: a ping a second).
-  EXPECT_GE(notify.count("WATCHDOG=1"), static_cast<int>(after_hup - ready) - 2);
+  // The watchdog was pinged all along (a ping each half period), and the status kept.
+  const double interval = std::chrono::duration<double>(kWatchdogPeriod).count() / 2;
+  EXPECT_GE(notify.count("WATCHDOG=1", ready, before_term),
+            static_cast<int>((before_term - ready) / interval) - 1);
   EXPECT_GE(notify.count("STATUS="), 3);
 
-  // The frames, read against frames.csv: the right character on each picture, switched near the
-  // press; the visitor followed (tracking frames, and poses that change).
+  // The frames, read against frames.csv: the right character on every picture; each switch in
+  // the first frame drawn after its press (time_ms counts from the first frame, when the buttons
+  // opened), so at most the frames already under way show the old choice, whatever the frame
+  // rate; the visitor followed (tracking frames, and poses that change).
   const std::vector<FrameRow> rows = frames_csv(dir_ / "frames");
-  ASSERT_GT(rows.size(), 100u) << read(d.log);
-  int first_diplodocus = -1, first_neck = -1, tracking = 0, wrong = 0;
+  ASSERT_FALSE(rows.empty()) << read(d.log);
+  EXPECT_EQ(rows.front().time_ms, 0);
+  // The press's release seen (debounce, the control thread's poll), the action applied by the
+  // frame thread: any frame shown later than this is drawn from a packet made after the switch,
+  // but for one being drawn and one already made.
+  constexpr double kTaken = 250;
+  int first_diplodocus = -1, first_neck = -1, wrong = 0, late_armadillo = 0, late_pegasus = 0;
+  double first_tracked = -1, last_tracked = -1;
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const FrameRow& r = rows[i];
-    tracking += r.mode == "tracking";
+    if (r.mode == "tracking") {
+      if (first_tracked < 0) first_tracked = r.time_ms;
+      last_tracked = r.time_ms;
+    }
     if (r.character == 1 && first_diplodocus < 0) first_diplodocus = static_cast<int>(i);
     if (r.character == 1 && r.preset == 1 && first_neck < 0) first_neck = static_cast<int>(i);
-    if (i % 5 == 0 ||
-        (first_diplodocus >= 0 && i < static_cast<std::size_t>(first_diplodocus) + 3)) {
-      const render::Image img = render::read_png(dir_ / "frames" / r.file);
-      const Seen seen = character_in(img);
-      if (seen != (r.character == 0 ? Seen::armadillo : Seen::diplodocus)) ++wrong;
-    }
+    late_armadillo += r.character == 0 && r.time_ms > kCharacterPress + kTaken;
+    late_pegasus += r.character == 1 && r.preset == 0 && r.time_ms > kPresetPress + kTaken;
+    const render::Image img = render::read_png(dir_ / "frames" / r.file);
+    if (character_in(img) != (r.character == 0 ? Seen::armadillo : Seen::diplodocus)) ++wrong;
   }
   EXPECT_EQ(wrong, 0) << "frames whose picture is not the character frames.csv says";
-  ASSERT_GT(first_diplodocus, 0);
-  // The press was released at about 2.12 s after the chip opened; frames come at 30 a second.
-  EXPECT_NEAR(first_diplodocus, 64, 20);
+  ASSERT_GT(first_diplodocus, 0) << "no armadillo before the switch";
+  EXPECT_GE(rows[static_cast<std::size_t>(first_diplodocus)].time_ms, kCharacterPress);
+  EXPECT_LE(late_armadillo, 2) << "the character switch took more than a frame";
   ASSERT_GT(first_neck, first_diplodocus);
-  EXPECT_NEAR(first_neck - first_diplodocus, 60, 20);
-  EXPECT_GT(tracking, 60) << "the visitor was followed in too few frames";
-  // The character moves with the visitor: tracked frames a second apart differ.
+  EXPECT_GE(rows[static_cast<std::size_t>(first_neck)].time_ms, kPresetPress);
+  EXPECT_LE(late_pegasus, 2) << "the preset switch took more than a frame";
+  // Followed from before the first press until after the second.
+  EXPECT_LT(first_tracked, kCharacterPress) << "the visitor was not followed before the switch";
+  EXPECT_GT(last_tracked, kPresetPress + 1000) << "the visitor was not followed after the switch";
+  // The character moves with the visitor: tracked frames a second apart (a pair each half
+  // second) differ.
   int moved = 0, pairs = 0;
-  for (std::size_t i = 0; i + 30 < rows.size(); i += 15) {
-    if (rows[i].mode != "tracking" || rows[i + 30].mode != "tracking" ||
-        rows[i].character != rows[i + 30].character)
+  double last_pair = -1e9;
+  for (std::size_t i = 0, j = 0; i < rows.size(); ++i) {
+    if (rows[i].time_ms < last_pair + 500) continue;
+    while (j < rows.size() && rows[j].time_ms < rows[i].time_ms + 1000) ++j;
+    if (j == rows.size()) break;
+    const FrameRow& r0 = rows[i];
+    const FrameRow& r1 = rows[j];
+    if (r0.mode != "tracking" || r1.mode != "tracking" || r0.character != r1.character ||
+        r0.preset != r1.preset)
       continue;
     ++pairs;
-    const auto a = render::read_png(dir_ / "frames" / rows[i].file);
-    const auto b = render::read_png(dir_ / "frames" / rows[i + 30].file);
+    last_pair = r0.time_ms;
+    const auto a = render::read_png(dir_ / "frames" / r0.file);
+    const auto b = render::read_png(dir_ / "frames" / r1.file);
     moved += render::compare_images(a, b).ssim < 0.995;
   }
   EXPECT_GT(pairs, 2);
@@ -389,7 +435,6 @@ TEST_P(WithoutButtons, RunsAndSaysSoOnce) {
     write_file_atomic(dir_ / "buttons.txt", GetParam());
     env["MIMIC_GPIO_SCRIPT"] = (dir_ / "buttons.txt").string();
   }
-  env["FAKENECT_PATH"] = (dir_ / "no-recording").string();  // no Kinect either
   const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
   EXPECT_GE(notify.wait_for("READY=1", 90s), 0) << read(d.log);
   std::this_thread::sleep_for(6s);  // past the first retry
@@ -414,7 +459,6 @@ TEST_F(MimicdTest, AMissingCacheIsBakedIntoTheStateFolder) {
   Messages notify(dir_ / "notify");
   auto env = environment(notify.path());
   env["MIMIC_CACHE"] = (dir_ / "no-caches").string();
-  env["FAKENECT_PATH"] = (dir_ / "no-recording").string();
   const Daemon d = start({"--config", config.string(), "--state-dir", (dir_ / "state").string()},
                          env, dir_ / "mimicd.log");
   EXPECT_GE(notify.wait_for("READY=1", 120s), 0) << read(d.log);
@@ -431,19 +475,28 @@ TEST_F(MimicdTest, AStalledThreadStopsTheWatchdogPings) {
   const fs::path config = write_config();
   Messages notify(dir_ / "notify");
   auto env = environment(notify.path());
-  env["FAKENECT_PATH"] = (dir_ / "no-recording").string();
-  env["MIMIC_STALL"] = "render:4";
+  env["MIMIC_STALL"] = "render:4";  // 4 s after its first frame, when READY goes
   const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
   const double ready = notify.wait_for("READY=1", 90s);
   ASSERT_GE(ready, 0) << read(d.log);
-  std::this_thread::sleep_for(9s);
+  // The stall judged (the render thread still for half the period)...
+  double stuck = -1;
+  for (const auto end = Clock::now() + 60s; stuck < 0 && Clock::now() < end;) {
+    if (read(d.log).find("the render thread has not moved") != std::string::npos)
+      stuck = notify.since_start();
+    else
+      std::this_thread::sleep_for(20ms);
+  }
+  ASSERT_GE(stuck, 0) << read(d.log);
+  // ... then a whole period watched.
+  std::this_thread::sleep_for(kWatchdogPeriod);
   const double now = notify.since_start();
   ::kill(d.pid, SIGTERM);
   EXPECT_EQ(wait_exit(d.pid, 5s), 0);
-  // Pings at first (a second apart), none in the last seconds.
-  EXPECT_GE(notify.count("WATCHDOG=1", 0, ready + 3), 1);
-  EXPECT_EQ(notify.count("WATCHDOG=1", now - 3, now), 0) << read(d.log);
-  EXPECT_THAT(read(d.log), HasSubstr("the render thread has not moved"));
+  EXPECT_GT(stuck - ready, 4) << "judged stalled before the stall";
+  // Pings while both threads moved, none once the render thread stalled.
+  EXPECT_GE(notify.count("WATCHDOG=1", ready, stuck), 1);
+  EXPECT_EQ(notify.count("WATCHDOG=1", stuck, now), 0) << read(d.log);
 }
 
 }  // namespace
