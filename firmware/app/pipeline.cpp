@@ -101,10 +101,25 @@ void Pipeline::character_changed() {
   pivot_ = centre - 0.5f * height_ * up_;
 }
 
+// The installer view while no depth frame comes: a dark picture that says so. Without it the
+// corner kept the last frame's depth picture and "FOLLOWING" as if it were live.
+void Pipeline::show_no_depth() {
+  const int w = static_cast<int>(capture::kDepthWidth * kOverlayScale);
+  const int h = static_cast<int>(capture::kDepthHeight * kOverlayScale);
+  overlay_.width = w;
+  overlay_.height = h;
+  overlay_.rgb.assign(static_cast<std::size_t>(w) * static_cast<std::size_t>(h) * 3, 40);
+  const std::uint8_t white[3] = {255, 255, 255};
+  draw_text(overlay_.rgb, w, h, 6, 6, "NO DEPTH FRAMES", 2, white);
+  draw_text(overlay_.rgb, w, h, 6, 30, "IS THE KINECT PLUGGED IN?", 2, white);
+  ++overlay_version_;
+}
+
 void Pipeline::apply(config::ButtonAction action) {
   scene::Scene& s = *stage_.scene;
   if (action == config::ButtonAction::installer_view) {
     installer_view_ = !installer_view_;
+    if (installer_view_ && !kinect_present_) show_no_depth();
     log::info("installer view {}", installer_view_ ? "on" : "off");
     return;
   }
@@ -219,6 +234,7 @@ void Pipeline::run() {
       case capture::SourceEvent::Kind::lost:
         kinect_present_ = false;
         stage_.tracker->reset();
+        show_no_depth();
         break;
       case capture::SourceEvent::Kind::found:
         kinect_present_ = true;

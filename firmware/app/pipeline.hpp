@@ -73,6 +73,7 @@ class Pipeline {
   void apply_pending();
   void apply(config::ButtonAction action);
   void character_changed();
+  void show_no_depth();
   void publish(std::span<const float> transforms, bool from_depth, const capture::DepthFrame* frame,
                double time, double dt);
   void update_names();

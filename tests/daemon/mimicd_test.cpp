@@ -236,12 +236,13 @@ class MimicdTest : public ::testing::Test {
 
   // The test's appliance: the armadillo and the diplodocus (each with two presets), offscreen
   // 320x240 frames to a folder, the buttons of configs/mimic.toml with an LED.
-  fs::path write_config(const std::string& extra = "") {
+  fs::path write_config(const std::string& extra = "", const std::string& display = "") {
     const std::string characters = (kSource / "configs" / "characters").string();
     const std::string text =
         "solver = \"arap\"\n"
         "[display]\nbackend = \"surfaceless\"\nwidth = 320\nheight = 240\nfps = 30\n"
-        "frames_dir = \"frames\"\n"
+        "frames_dir = \"frames\"\n" +
+        display +
         "[buttons]\nchip = \"gpiochip0\"\nled_line = 24\n"
         "[[buttons.button]]\nline = 17\naction = \"next_character\"\n"
         "long_action = \"previous_character\"\n"
@@ -409,6 +410,54 @@ TEST_F(MimicdTest, FollowsSwitchesReloadsAndStops) {
   EXPECT_GT(std::count(led.begin(), led.end(), '\n'), 4) << led;
   const std::string stats = read(dir_ / "stats.json");
   EXPECT_THAT(stats, HasSubstr("\"latency_ms\": {\"count\": "));
+}
+
+// The installer view's corner (320x240 frames: 30 % of the width, 16 pixels in, top right),
+// as fractions of its pixels: the depth picture's tinted person (blue), and dark grey.
+struct Corner {
+  double person = 0, dark = 0;
+};
+Corner installer_corner(const render::Image& img) {
+  int person = 0, dark = 0, n = 0;
+  for (int y = 20; y < 84; ++y)
+    for (int x = 212; x < 300; ++x, ++n) {
+      const int r = img.at(x, y, 0), g = img.at(x, y, 1), b = img.at(x, y, 2);
+      person += b > r + 60 && b > g + 30;
+      dark += r < 70 && g < 70 && b < 70;
+    }
+  return {static_cast<double>(person) / n, static_cast<double>(dark) / n};
+}
+
+TEST_F(MimicdTest, TheInstallerViewShowsTheDepthPictureUntilTheKinectGoes) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  const fs::path config = write_config("", "installer_view = true\n");
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  replay(env, rec);
+  const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
+  const double ready = notify.wait_for("READY=1", 90s);
+  ASSERT_GE(ready, 0) << read(d.log);
+  EXPECT_GE(notify.wait_for("no Kinect", 60s, ready), 0) << read(d.log);
+  std::this_thread::sleep_for(1500ms);
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0) << read(d.log);
+  const std::vector<FrameRow> rows = frames_csv(dir_ / "frames");
+  ASSERT_FALSE(rows.empty()) << read(d.log);
+  // While the visitor is followed the corner shows them in the depth picture...
+  int tracked = 0, person_seen = 0;
+  for (const FrameRow& r : rows)
+    if (r.mode == "tracking" && r.from_depth) {
+      ++tracked;
+      person_seen += installer_corner(render::read_png(dir_ / "frames" / r.file)).person > 0.02;
+    }
+  ASSERT_GT(tracked, 0);
+  EXPECT_GE(person_seen, tracked * 3 / 4) << "the depth picture is not in the corner";
+  // ... and once the recording has ended, a dark picture that says so, not the last one.
+  ASSERT_EQ(rows.back().mode, "attract");
+  const Corner last = installer_corner(render::read_png(dir_ / "frames" / rows.back().file));
+  EXPECT_LT(last.person, 0.001) << "the last depth picture is shown as if it were live";
+  EXPECT_GT(last.dark, 0.5);
 }
 
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
