@@ -4,7 +4,9 @@
 // view in a corner, the attract hint), and presents it (a page flip on vsync on the board). A
 // display that is missing or goes away is retried with back-off, said once per change of state;
 // frames go on being made meanwhile. With config [display] frames_dir, every Nth frame is also
-// written there as a PNG, listed in frames.csv.
+// written there as a PNG, listed in frames.csv (file, presented, sequence, character, preset,
+// mode, from_depth, time_ms: when it was presented, in milliseconds after the first frame was;
+// the daemon says READY and opens the buttons just after that first frame).
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -26,7 +28,8 @@ class RenderLoop {
   // latency: a frame's arrival to its submission (ms); render: the renderer's own time a frame
   // (ms; with llvmpipe, its raster time).
   // stall_after: fault injection for the watchdog's test (MIMIC_STALL=render:SECONDS): the
-  // thread stops moving this long after it started; < 0: never.
+  // thread stops moving this long after its first frame was shown (when the daemon says READY
+  // and the watchdog starts), however long the display took to open; < 0: never.
   RenderLoop(const config::Display& display, LatestSlot<FramePacket>& packets, Samples& latency,
              Samples& render, double stall_after = -1);
   ~RenderLoop();
