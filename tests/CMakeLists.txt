@@ -77,6 +77,15 @@ function(mimic_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES ${properties})
 endfunction()
 
+# The counting allocator of the tests that require a frame to allocate nothing
+# (tests/support/counting_allocator.hpp). An object library, so that its malloc and free always
+# replace the C library's in the binary that links it. The sanitizers own the allocator: not there.
+if(NOT MIMIC_SANITIZE AND NOT MIMIC_SANITIZE_THREAD)
+  add_library(mimic_counting_allocator OBJECT support/counting_allocator.cpp)
+  target_include_directories(mimic_counting_allocator PUBLIC ${PROJECT_SOURCE_DIR})
+  target_link_libraries(mimic_counting_allocator PRIVATE mimic_warnings)
+endif()
+
 add_subdirectory(core)
 add_subdirectory(geometry)
 add_subdirectory(deform)

@@ -17,5 +17,5 @@ mimic_add_test(test_scene
 if(NOT MIMIC_SANITIZE AND NOT MIMIC_SANITIZE_THREAD)
   mimic_add_test(test_frame_allocations
     SOURCES frame_allocation_test.cpp
-    DEPS mimic_scene mimic_scene_test_support)
+    DEPS mimic_scene mimic_scene_test_support mimic_counting_allocator)
 endif()

@@ -1,5 +1,5 @@
-// A frame allocates nothing: this test binary replaces the C allocator's entry points (malloc,
-// calloc, realloc, the aligned ones; operator new and Eigen reach them too) with counting ones, and
+// A frame allocates nothing: this test binary links the counting allocator
+// (tests/support/counting_allocator.hpp: malloc and the rest, which new and Eigen reach), and
 // runs a few hundred frames of the whole per-frame path (joint filter, retarget, solve, X = W R on
 // the CPU) on two shipped characters with both solver kinds, through a user who is tracked,
 // loses joints, leaves, comes back, a switch of preset and of character, and a reset. Zero
@@ -20,61 +20,8 @@
 #include "firmware/scene/scene.hpp"
 #include "tests/scene/shipped_character.hpp"
 #include "tests/scene/visitor.hpp"
+#include "tests/support/counting_allocator.hpp"
 #include "tests/support/test_data.hpp"
-
-// glibc's own allocator, under the names it exports for code that wraps it.
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* pointer, std::size_t size);
-void* __libc_memalign(std::size_t alignment, std::size_t size);
-void __libc_free(void* pointer);
-}
-
-namespace {
-
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-
-void note_allocation() {
-  if (g_counting.load(std::memory_order_relaxed))
-    g_allocations.fetch_add(1, std::memory_order_relaxed);
-}
-
-}  // namespace
-
-extern "C" {
-void* malloc(std::size_t size) {
-  note_allocation();
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t count, std::size_t size) {
-  note_allocation();
-  return __libc_calloc(count, size);
-}
-void* realloc(void* pointer, std::size_t size) {
-  note_allocation();
-  return __libc_realloc(pointer, size);
-}
-void* memalign(std::size_t alignment, std::size_t size) {
-  note_allocation();
-  return __libc_memalign(alignment, size);
-}
-void* aligned_alloc(std::size_t alignment, std::size_t size) {
-  note_allocation();
-  return __libc_memalign(alignment, size);
-}
-int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
-  note_allocation();
-  void* p = __libc_memalign(alignment, size);
-  if (p == nullptr) return ENOMEM;
-  *out = p;
-  return 0;
-}
-void free(void* pointer) {
-  __libc_free(pointer);
-}
-}
 
 namespace mimic::scene {
 namespace {
@@ -87,16 +34,7 @@ float identity_entry(std::size_t i) {
   return (k == 0 || k == 5 || k == 10) ? 1.0f : 0.0f;
 }
 
-// Counts the allocations made while it lives.
-class Counting {
- public:
-  Counting() {
-    g_allocations = 0;
-    g_counting = true;
-  }
-  ~Counting() { g_counting = false; }
-  long allocations() const { return g_allocations.load(); }
-};
+using Counting = test::CountingAllocations;
 
 // The counter sees what the frame's code could allocate with: new, std::vector, Eigen.
 TEST(FrameAllocations, TheCounterSeesEveryKindOfAllocation) {

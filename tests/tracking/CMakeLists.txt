@@ -3,13 +3,11 @@
 mimic_add_test(test_tracking
   SOURCES floor_test.cpp scene_test.cpp user_choice_test.cpp tracker_test.cpp measures_test.cpp
   DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
-# Its own binary: it replaces the global operator new to count allocations. The sanitizers
-# replace the allocator themselves (and GCC's mismatched-new-delete check fires on the pair under
-# their -O1): the counting one would fight theirs.
-if(NOT MIMIC_SANITIZE AND NOT MIMIC_SANITIZE_THREAD)
+# Its own binary: it links the counting allocator (not under the sanitizers, which own it).
+if(TARGET mimic_counting_allocator)
   mimic_add_test(test_tracking_allocation
     SOURCES allocation_test.cpp
-    DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
+    DEPS mimic_tracking mimic_capture mimic_core mimic_counting_allocator)
 endif()
 # `mimic track` run as an installer runs it, on a short recording it simulates first.
 if(MIMIC_HOST_TOOLS)

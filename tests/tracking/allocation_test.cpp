@@ -1,54 +1,13 @@
-// Tracker::track allocates nothing in steady state: this binary replaces the global operator new
-// and counts the allocations made by a few dozen frames of a person moving in front of the
-// sensor (and of an empty room, and of someone leaving), after a warm-up.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// Tracker::track allocates nothing in steady state: this binary links the counting allocator
+// (tests/support/counting_allocator.hpp) and counts the allocations made by a few dozen frames of
+// a person moving in front of the sensor (and of an empty room, and of someone leaving), after a
+// warm-up. Not built under the sanitizers, which own the allocator.
 #include <gtest/gtest.h>
 
 #include "firmware/tracking/overlay.hpp"
 #include "firmware/tracking/tracker.hpp"
+#include "tests/support/counting_allocator.hpp"
 #include "tests/tracking/synthetic_scene.hpp"
-
-namespace {
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size ? size : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
 
 namespace mimic::tracking {
 namespace {
@@ -81,8 +40,12 @@ TEST(TrackerAllocation, NoneInSteadyState) {
   for (int round = 0; round < 3; ++round)
     for (const auto& f : frames) tracker.track(f);
 
-  const long before = g_allocations.load();
-  ASSERT_GT(before, 0) << "the counting operator new is not in use";
+  {
+    mimic::test::CountingAllocations counting;
+    std::vector<int> v(3);
+    ASSERT_GT(counting.allocations(), 0) << "the counting allocator is not in use";
+  }
+  mimic::test::CountingAllocations counting;
   int tracked = 0;
   for (int round = 0; round < 4; ++round)
     for (const auto& f : frames) {
@@ -91,7 +54,7 @@ TEST(TrackerAllocation, NoneInSteadyState) {
       draw_overlay(f, r, &r.skeleton, overlay);
     }
   for (int k = 0; k < 10; ++k) tracker.track(nobody);
-  const long during = g_allocations.load() - before;
+  const long during = counting.allocations();
   EXPECT_EQ(tracked, 48);
   EXPECT_EQ(during, 0) << "heap allocations in 58 frames of steady state";
 }

@@ -2,6 +2,7 @@
 // recording: every measure the issue names in the JSON, never NaN, the joints CSV, the overlay's
 // frames and contact sheet, a damaged file reported and skipped, bad arguments refused.
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -25,8 +26,14 @@ struct ToolRun {
   std::string all;  // stdout and stderr
 };
 
+// This process's own folder: ctest runs each test of this file as its own process, in parallel
+// under -j, so nothing is shared between them.
+fs::path own_dir() {
+  return fs::path(MIMIC_BINARY_DIR) / "track-tool-test" / std::to_string(getpid());
+}
+
 ToolRun run(const std::string& arguments) {
-  const fs::path err = fs::path(MIMIC_BINARY_DIR) / "track-tool-test.err";
+  const fs::path err = own_dir() / "stderr.txt";
   const std::string command =
       fmt::format("{} {} {} 2>{}", MIMIC_TEST_EMULATOR, MIMIC_TOOL, arguments, err.string());
   ToolRun r;
@@ -44,15 +51,16 @@ ToolRun run(const std::string& arguments) {
 class TrackTool : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = fs::path(MIMIC_BINARY_DIR) / "track-tool-test";
+    dir_ = own_dir();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     const ToolRun sim = run(fmt::format(
         "simulate --bvh /usr/share/assimp/models/BVH/01_03.bvh --out {} --frames 40 --clutter "
-        "--distance 2.4 --seed 5",
+        "--distance 3.2 --seed 5",
         (dir_ / "rec").string()));
     ASSERT_EQ(sim.status, 0) << sim.all;
   }
+  static void TearDownTestSuite() { fs::remove_all(dir_); }
   static fs::path dir_;
 };
 fs::path TrackTool::dir_;
