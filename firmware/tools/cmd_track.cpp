@@ -135,7 +135,7 @@ void run_track(const TrackArgs& a) {
   options.area = a.area;
   tracking::Tracker tracker(options);
   std::vector<tracking::TruthFrame> truth;
-  if (!a.truth.empty()) truth = tracking::read_truth_csv(a.truth, options.intrinsics);
+  if (!a.truth.empty()) truth = tracking::read_truth_csv(a.truth);
   std::vector<const tracking::TruthFrame*> truth_of(static_cast<std::size_t>(depth_frames),
                                                     nullptr);
   for (const auto& t : truth)

@@ -6,8 +6,8 @@ mimic_add_library(mimic_tracking
           user_points.cpp body_model.cpp extremities.cpp body_fit.cpp overlay.cpp
           track_metrics.cpp
   DEPS mimic_capture mimic_core Eigen3::Eigen fmt::fmt)
-# Host side: reading truth.csv for `mimic track --truth` and the tests. Kept apart so that it is
-# one place to drop when the simulator's truth.csv module lands.
+# Host side: truth.csv (the simulator's reader) as the measures want it, for `mimic track --truth`
+# and the tests.
 mimic_add_library(mimic_tracking_truth
   SOURCES truth_reader.cpp
-  DEPS mimic_tracking mimic_core fmt::fmt)
+  DEPS mimic_tracking mimic_simulate mimic_core)

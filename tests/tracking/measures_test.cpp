@@ -157,34 +157,19 @@ TEST_F(TruthFile, ReadsVersionTwo) {
   EXPECT_DOUBLE_EQ(t[1].people[0].position(19, 1), 190.0);
 }
 
-TEST_F(TruthFile, ReadsTodaysSimulatorVersion) {
+TEST_F(TruthFile, RefusesVersionOneAndBadLinesNamingFileAndLine) {
+  // The simulator's reader (firmware/simulate/truth_csv.hpp) checks every column; here, that its
+  // errors come through whole.
   std::string h = "frame,timestamp";
   for (const auto& n : kJointNames) h += fmt::format(",{0}_x,{0}_y,{0}_z", n);
-  std::string row = "0,1000";
-  for (int j = 0; j < kJointCount; ++j) row += ",0.0,0.0,2500.0";
-  write(h + "\n" + row + "\n");
-  const std::vector<TruthFrame> t = read_truth_csv(path);
-  ASSERT_EQ(t.size(), 1u);
-  EXPECT_TRUE(t[0].people[0].in_view);  // every joint projects into the image
-}
-
-TEST_F(TruthFile, EveryBadLineNamesFileLineAndColumn) {
   const std::string f = path.string();
-  EXPECT_NE(error_of("frame,x\n").find(f + ":1: expected truth.csv's header"), std::string::npos);
+  EXPECT_NE(error_of(h + "\n").find(f + ":1:"), std::string::npos) << error_of(h + "\n");
   std::string bad = row_v2(0, 0, 1, 5);
   bad.replace(bad.find(",1,5.0,"), 7, ",2,5.0,");
-  EXPECT_NE(error_of(header_v2() + bad).find(f + ":2: column 4 (in_view)"), std::string::npos)
+  EXPECT_NE(error_of(header_v2() + bad).find(f + ":2:"), std::string::npos);
+  EXPECT_NE(error_of(header_v2() + bad).find("in_view"), std::string::npos)
       << error_of(header_v2() + bad);
-  EXPECT_NE(error_of(header_v2() + row_v2(0, 0, 1, 5, "0101")).find("column 65 (visible)"),
-            std::string::npos);
-  EXPECT_NE(error_of(header_v2() + row_v2(3, 0, 1, 5) + row_v2(1, 0, 1, 5)).find(":3: column 1"),
-            std::string::npos);
-  EXPECT_NE(error_of(header_v2() + row_v2(1, 1, 1, 5) + row_v2(1, 0, 1, 5)).find(":3: column 3"),
-            std::string::npos);
-  std::string nan_row = row_v2(0, 0, 1, 5);
-  nan_row.replace(nan_row.find("5.0"), 3, "nan");
-  EXPECT_NE(error_of(header_v2() + nan_row).find("column 5 (HipCenter_x)"), std::string::npos);
-  EXPECT_NE(error_of(header_v2() + "0,1\n").find("expected 65 comma-separated columns"),
+  EXPECT_NE(error_of(header_v2() + row_v2(3, 0, 1, 5) + row_v2(1, 0, 1, 5)).find(f + ":3:"),
             std::string::npos);
   EXPECT_THROW(read_truth_csv(std::filesystem::path(testing::TempDir())), Error);  // a folder
 }
