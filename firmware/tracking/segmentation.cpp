@@ -144,9 +144,10 @@ void group_blobs(const SegmentationOptions& o, Segmentation& s) {
       const Eigen::Vector3d d = centre - G.floor_sum / G.area;
       const double distance = std::hypot(d.x(), d.z());
       if (piece) {
-        constexpr double kReach = 250;
+        // Within reach of the body: a hand held out in front is up to half a metre nearer.
+        constexpr double kReach = 250, kReachForward = 500;
         const bool inside = centre.x() > G.x_min - kReach && centre.x() < G.x_max + kReach &&
-                            centre.z() > G.f_min - kReach && centre.z() < G.f_max + kReach &&
+                            centre.z() > G.f_min - kReachForward && centre.z() < G.f_max + kReach &&
                             centre.y() > G.bottom - kReach && centre.y() < G.top + kReach;
         if (!inside) continue;
       } else if (distance > o.group_distance_mm) {
@@ -218,8 +219,27 @@ void merge_cut_groups(const DepthGrid& grid, Segmentation& s) {
     }
 }
 
-void judge_groups(const std::optional<FloorFrame>& floor, const SegmentationOptions& o,
-                  Segmentation& s) {
+// Whether a group's top is a head above shoulders: the top fifth of its height holds less than
+// half the area of the band from 35 to 60 % down (a desk's or a cabinet's top is as wide as the
+// rest of it; raised hands beside a head are small too).
+bool head_on_top(const DepthGrid& grid, const std::optional<FloorFrame>& floor, int g,
+                 const GroupStats& G, const Segmentation& s) {
+  const double extent = G.top - G.bottom;
+  double top = 0, middle = 0;
+  for (Index c = 0; c < static_cast<Index>(kGridCells); ++c) {
+    const std::int32_t b = s.blob[c];
+    if (b < 0 || s.stats[static_cast<Index>(b)].group != g) continue;
+    const Eigen::Vector3d p = grid.point[c].cast<double>();
+    const double down = (G.top - floor_point(floor, p).y()) / extent;
+    const double area = p.z() * p.z();  // proportional to the cell's area
+    if (down < 0.2) top += area;
+    if (down > 0.35 && down < 0.6) middle += area;
+  }
+  return top < 0.5 * middle;
+}
+
+void judge_groups(const DepthGrid& grid, const std::optional<FloorFrame>& floor,
+                  const SegmentationOptions& o, Segmentation& s) {
   for (int g = 0; g < s.group_count; ++g) {
     GroupStats& G = s.groups[static_cast<Index>(g)];
     PersonBlob& P = G.blob;
@@ -238,11 +258,14 @@ void judge_groups(const std::optional<FloorFrame>& floor, const SegmentationOpti
     G.oversized = G.x_max - G.x_min > o.max_width_mm || G.f_max - G.f_min > o.max_depth_mm_extent;
     // Tall enough: its top above a child's head over the floor, or (without a floor) a body's
     // height from top to bottom; a body cut by the image's top edge (someone close) only needs
-    // to show a torso's worth.
+    // to show a torso's worth, and one cut by the bottom edge with no floor in view (the sensor
+    // at a desk) a torso with a head on it.
     const double extent = G.top - G.bottom;
-    const bool tall = floor ? G.top >= o.min_top_mm : extent >= o.min_extent_mm;
-    G.person = G.area >= o.min_area_m2 && !G.oversized &&
-               (tall || (P.cut_top && extent >= o.min_cut_extent_mm));
+    bool tall = floor ? G.top >= o.min_top_mm : extent >= o.min_extent_mm;
+    if (!tall && P.cut_top) tall = extent >= o.min_cut_extent_mm;
+    if (!tall && !floor && P.cut_bottom && extent >= o.min_cut_extent_mm && G.area >= o.min_area_m2)
+      tall = head_on_top(grid, floor, g, G, s);
+    G.person = G.area >= o.min_area_m2 && !G.oversized && tall;
     if (floor) G.person = G.person && (G.bottom <= o.max_bottom_mm || P.cut_bottom);
   }
 }
@@ -325,7 +348,7 @@ void segment_people(const DepthGrid& grid, const std::optional<FloorFrame>& floo
     find_blobs(grid, floor, o, s);
     group_blobs(o, s);
     merge_cut_groups(grid, s);
-    judge_groups(floor, o, s);
+    judge_groups(grid, floor, o, s);
     if (pass == o.peel_passes) break;
     int peeled = 0;
     for (int g = 0; g < s.group_count; ++g)

@@ -8,8 +8,10 @@
 // A person: at least min_area_m2 of surface, at most max_width_mm across and max_depth_mm deep,
 // reaching min_top_mm above the floor and down towards the floor (or cut by the bottom edge);
 // without a floor in view, min_extent_mm from top to bottom; cut by the image's top edge (someone
-// close), min_cut_extent_mm. Furniture lower than a child (chairs, boxes, desks) is not one; the
-// floor frame makes those tests metric, so they hold at any camera height and tilt.
+// close), min_cut_extent_mm; cut by the bottom edge with no floor in view (a sensor at desk
+// height), min_cut_extent_mm with a head on top (the top fifth narrower than the chest). Furniture
+// lower than a child (chairs, boxes, desks) is not one; the floor frame makes those tests metric,
+// so they hold at any camera height and tilt.
 //
 // A group too large for a person (a wall, or a person leaning on a wall before the wall is known
 // as background) is searched for a plane holding most of it (RANSAC); its cells are taken off and
@@ -41,7 +43,7 @@ struct SegmentationOptions {
   double min_piece_area_m2 = 0.006;  // smaller blobs are noise unless they sit on a person
   double min_top_mm = 1000;          // a child of 1.2 m, slouching; higher than chairs and boxes
   double min_extent_mm = 1000;       // without a floor: top to bottom
-  double min_cut_extent_mm = 400;    // cut by the top edge: top to bottom
+  double min_cut_extent_mm = 400;    // cut by the top or (no floor) bottom edge: top to bottom
   double max_bottom_mm = 700;
   double max_width_mm = 2400;  // arms spread
   double max_depth_mm_extent = 1500;

@@ -2,6 +2,7 @@
 # depth of simple rooms, the body fit, the overlay and the measures.
 mimic_add_test(test_tracking
   SOURCES floor_test.cpp scene_test.cpp user_choice_test.cpp tracker_test.cpp measures_test.cpp
+          scenario_test.cpp
   DEPS mimic_tracking_truth mimic_tracking mimic_capture mimic_core)
 # Its own binary: it links the counting allocator (not under the sanitizers, which own it).
 if(TARGET mimic_counting_allocator)
@@ -18,3 +19,8 @@ if(MIMIC_HOST_TOOLS)
   target_compile_definitions(track_tool_test PRIVATE MIMIC_TOOL="$<TARGET_FILE:mimic>")
   add_dependencies(track_tool_test mimic samples)
 endif()
+# Real Kinect v1 depth from ../shared/data (tests/support/test_data.hpp: skipped, saying so,
+# without it): plausibility.
+mimic_add_test(test_tracking_real
+  SOURCES real_recording_test.cpp
+  DEPS mimic_tracking mimic_capture mimic_core)

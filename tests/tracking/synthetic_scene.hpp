@@ -116,20 +116,55 @@ inline double hit_capsule(const Capsule& s, const Eigen::Vector3d& o, const Eige
 }
 
 // Depth in mm along the optical axis (0 beyond 8 m or where nothing is hit), kDepthPixels.
+// Planes and boxes are cast at every pixel; each capsule only over the pixels of its projected
+// bounding box (people are many capsules).
 inline void render_room(const Camera& cam, const Room& room, std::vector<std::uint16_t>& mm) {
   mm.assign(capture::kDepthPixels, 0);
   const Eigen::Matrix3d c2w = cam.world_to_camera().transpose();
   const Eigen::Vector3d o = cam.position();
+  const auto ray = [&](int u, int v) {
+    return Eigen::Vector3d((c2w * capture::back_project(cam.K, u, v, 1.0)).normalized());
+  };
+  std::vector<double> t(static_cast<std::size_t>(capture::kDepthPixels),
+                        std::numeric_limits<double>::infinity());
   for (int v = 0; v < capture::kDepthHeight; ++v)
     for (int u = 0; u < capture::kDepthWidth; ++u) {
-      const Eigen::Vector3d ray_cam = capture::back_project(cam.K, u, v, 1.0);  // z = 1
-      const Eigen::Vector3d d = (c2w * ray_cam).normalized();
-      double t = std::numeric_limits<double>::infinity();
-      for (const Plane& p : room.planes) t = std::min(t, hit_plane(p, o, d));
-      for (const Box& b : room.boxes) t = std::min(t, hit_box(b, o, d));
-      for (const Capsule& c : room.capsules) t = std::min(t, hit_capsule(c, o, d));
-      if (!std::isfinite(t)) continue;
-      const double z = t * d.dot(c2w.col(2));  // along the optical axis
+      const Eigen::Vector3d d = ray(u, v);
+      double& best = t[static_cast<std::size_t>(v * capture::kDepthWidth + u)];
+      for (const Plane& p : room.planes) best = std::min(best, hit_plane(p, o, d));
+      for (const Box& b : room.boxes) best = std::min(best, hit_box(b, o, d));
+    }
+  for (const Capsule& c : room.capsules) {
+    // The capsule's pixel box: its end spheres' projections, widened by the radius.
+    int u0 = capture::kDepthWidth, v0 = capture::kDepthHeight, u1 = -1, v1 = -1;
+    bool behind = false;
+    for (const Eigen::Vector3d& e : {c.a, c.b}) {
+      const Eigen::Vector3d pc = cam.to_camera(e);
+      if (pc.z() < c.radius + 1) {
+        behind = true;
+        break;
+      }
+      const Eigen::Vector2d px = capture::project(cam.K, pc);
+      const double r = c.radius * cam.K.fx / (pc.z() - c.radius) + 2;
+      u0 = std::min(u0, static_cast<int>(px.x() - r));
+      u1 = std::max(u1, static_cast<int>(px.x() + r) + 1);
+      v0 = std::min(v0, static_cast<int>(px.y() - r));
+      v1 = std::max(v1, static_cast<int>(px.y() + r) + 1);
+    }
+    if (behind) u0 = 0, v0 = 0, u1 = capture::kDepthWidth - 1, v1 = capture::kDepthHeight - 1;
+    u0 = std::max(u0, 0), v0 = std::max(v0, 0);
+    u1 = std::min(u1, capture::kDepthWidth - 1), v1 = std::min(v1, capture::kDepthHeight - 1);
+    for (int v = v0; v <= v1; ++v)
+      for (int u = u0; u <= u1; ++u) {
+        double& best = t[static_cast<std::size_t>(v * capture::kDepthWidth + u)];
+        best = std::min(best, hit_capsule(c, o, ray(u, v)));
+      }
+  }
+  for (int v = 0; v < capture::kDepthHeight; ++v)
+    for (int u = 0; u < capture::kDepthWidth; ++u) {
+      const double tt = t[static_cast<std::size_t>(v * capture::kDepthWidth + u)];
+      if (!std::isfinite(tt)) continue;
+      const double z = tt * ray(u, v).dot(c2w.col(2));  // along the optical axis
       if (z > capture::kMinRangeMm && z < 8000)
         mm[static_cast<std::size_t>(v * capture::kDepthWidth + u)] =
             static_cast<std::uint16_t>(std::lround(z));
