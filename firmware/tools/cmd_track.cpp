@@ -36,6 +36,7 @@ struct TrackArgs {
   bool json = false;
   int frames = 0;
   tracking::PlayArea area;
+  std::string model, detector = "extremities";
 };
 
 std::string json_number(std::optional<double> v, int decimals = 4) {
@@ -133,6 +134,9 @@ void run_track(const TrackArgs& a) {
   if (depth_frames == 0) throw error_at(a.dir, "the dump lists no depth frame (d-*.pgm)");
   tracking::TrackerOptions options;
   options.area = a.area;
+  options.model = a.model;
+  options.detector = a.detector == "forest" ? tracking::JointDetector::forest
+                                            : tracking::JointDetector::extremities;
   tracking::Tracker tracker(options);
   std::vector<tracking::TruthFrame> truth;
   if (!a.truth.empty()) truth = tracking::read_truth_csv(a.truth);
@@ -219,6 +223,14 @@ void register_track(CLI::App& app) {
                   "Folder for one overlay PNG a frame and sheet.png (a dozen of them)");
   cmd->add_flag("--json", a->json, "Print the measures as one JSON object");
   cmd->add_option("--frames", a->frames, "Stop after N depth frames (default: all)");
+  cmd->add_option("--model", a->model,
+                  "The body-part forest of --detector forest (`mimic train`; default: "
+                  "$MIMIC_TRACKING_MODEL, else the installed one)");
+  cmd->add_option("--detector", a->detector,
+                  "Joint proposals: extremities (geodesic, no model) or forest (a trained "
+                  "model, experimental)")
+      ->check(CLI::IsMember({"forest", "extremities"}))
+      ->capture_default_str();
   cmd->add_option("--x-min", a->area.x_min, "Play area across, metres")->capture_default_str();
   cmd->add_option("--x-max", a->area.x_max, "Play area across, metres")->capture_default_str();
   cmd->add_option("--z-min", a->area.z_min, "Play area from the sensor, metres")

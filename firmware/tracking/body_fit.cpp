@@ -55,6 +55,34 @@ void reset_body_fit(BodyFit& fit) {
   fit.unsupported.fill(0);
 }
 
+void choose_proposals(const JointCandidates& c, const BodyFit& fit, JointProposals& out) {
+  const std::array<double, kJointCount>& L = fit.model.length;
+  for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
+    out[j] = JointProposal{};
+    const Index p = kJointParent[j];
+    double best = 0;
+    for (int k = 0; k < c.count[j]; ++k) {
+      const JointProposal& m = c.modes[j][static_cast<Index>(k)];
+      double agree = 1;
+      if (j > 0 && out[p].confidence > 0) {
+        // The bone's length within a quarter (and 30 mm): beyond it, agreement falls fast.
+        const double sigma = 0.25 * L[j] + 30;
+        const double e = ((m.position - out[p].position).norm() - L[j]) / sigma;
+        agree *= std::exp(-0.5 * e * e);
+      }
+      if (fit.has_last) {
+        const double e = (m.position - row(fit.last.position, j)).norm() / 250.0;
+        agree *= 0.3 + 0.7 * std::exp(-0.5 * e * e);
+      }
+      const double score = m.confidence * agree;
+      if (score > best) {
+        best = score;
+        out[j] = {m.position, static_cast<float>(score)};
+      }
+    }
+  }
+}
+
 bool on_silhouette(const UserPoints& user, const capture::Intrinsics& K, const Eigen::Vector3d& p) {
   if (!(p.z() > 0)) return false;
   const Eigen::Vector2d px = capture::project(K, p);
@@ -114,11 +142,25 @@ void fit_skeleton(const JointProposals& proposals, const UserPoints& user,
       set_row(X, j, row(X, j) - ij / (ij + ip) * c);
       set_row(X, p, row(X, p) + ip / (ij + ip) * c);
     }
-  for (Index j = 1; j < static_cast<Index>(kJointCount); ++j) {
-    const Index p = kJointParent[j];
-    Eigen::Vector3d d = row(X, j) - row(X, p);
-    if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitY();
-    set_row(X, j, row(X, p) + L[j] * d.normalized());
+  const auto exact_lengths = [&] {
+    for (Index j = 1; j < static_cast<Index>(kJointCount); ++j) {
+      const Index p = kJointParent[j];
+      Eigen::Vector3d d = row(X, j) - row(X, p);
+      if (d.norm() < 1e-6) d = Eigen::Vector3d::UnitY();
+      set_row(X, j, row(X, p) + L[j] * d.normalized());
+    }
+  };
+  exact_lengths();
+  // Smoothing that follows speed (a one-euro filter's idea): a joint that barely moves keeps
+  // most of where it was (the detector's jitter), one that moves fast follows at once.
+  if (fit.has_last && o.smoothing > 0) {
+    for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
+      const Eigen::Vector3d before = row(fit.last.position, j);
+      const Eigen::Vector3d step = row(X, j) - before;
+      const double a = std::clamp(1 - o.smoothing + step.norm() / o.smoothing_speed_mm, 0.0, 1.0);
+      set_row(X, j, before + a * step);
+    }
+    exact_lengths();
   }
   // 3. Bounded steps: a joint that would move further is held back and not trusted this frame.
   std::array<bool, kJointCount> limited{};

@@ -6,6 +6,7 @@
 //      last position (or, for a new user, a standing pose around the torso) with a small weight;
 //   2. the bones: position-based constraints |x_j - x_parent(j)| = length_j, solved by weighted
 //      Gauss-Seidel sweeps (a confident joint moves less), then made exact from the root out;
+//      then smoothed by speed (a still joint keeps part of where it was, a fast one follows);
 //   3. a joint moves at most max_step_mm a frame (a hand at 8 m/s moves 270 mm in a frame: more is
 //      a detection that jumped to something else); one held back is inferred in that frame;
 //   4. states: tracked when its proposal was confident and it lies on the user's silhouette,
@@ -25,7 +26,9 @@ struct BodyFitOptions {
   float tracked_confidence = 0.45f;
   int sweeps = 6;
   double max_step_mm = 280;
-  int lost_frames = 30;  // unsupported this long: not tracked
+  double smoothing = 0.5;          // 0: none; a still joint keeps this share of where it was
+  double smoothing_speed_mm = 60;  // a joint moving this far a frame is followed at once
+  int lost_frames = 30;            // unsupported this long: not tracked
 };
 
 struct BodyFit {
@@ -36,6 +39,11 @@ struct BodyFit {
 };
 
 void reset_body_fit(BodyFit& fit);
+
+// One proposal per joint from a detector's candidates, root first down the bone tree: the
+// candidate whose confidence, distance from its parent's choice (against the bone's length) and
+// distance from where the joint was agree best; its confidence is scaled by that agreement.
+void choose_proposals(const JointCandidates& candidates, const BodyFit& fit, JointProposals& out);
 
 // Fits this frame's skeleton; out.tracked is true. body_confidence: the mean joint confidence;
 // limited_joints: joints held back by max_step_mm.

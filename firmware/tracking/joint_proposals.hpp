@@ -1,6 +1,6 @@
 #pragma once
 // What a per-frame detector says about the joints, before the body model holds them together:
-// per joint a position (camera mm) and a confidence (0: no proposal).
+// per joint a position (camera mm) and a confidence (0: no proposal), or several candidates.
 #include <array>
 
 #include <Eigen/Core>
@@ -14,5 +14,13 @@ struct JointProposal {
   float confidence = 0;
 };
 using JointProposals = std::array<JointProposal, kJointCount>;
+
+// Several proposals per joint (a detector's modes), best first.
+inline constexpr int kModesPerJoint = 2;
+struct JointCandidates {
+  std::array<std::array<JointProposal, kModesPerJoint>, kJointCount> modes{};
+  std::array<int, kJointCount> count{};     // modes found
+  std::array<float, kJointCount> weight{};  // the detector's total evidence for the joint
+};
 
 }  // namespace mimic::tracking

@@ -11,9 +11,12 @@
 #include "firmware/core/error.hpp"
 #include "firmware/tracking/background.hpp"
 #include "firmware/tracking/body_fit.hpp"
+#include "firmware/tracking/depth_features.hpp"
 #include "firmware/tracking/depth_grid.hpp"
 #include "firmware/tracking/extremities.hpp"
 #include "firmware/tracking/floor.hpp"
+#include "firmware/tracking/forest.hpp"
+#include "firmware/tracking/joint_votes.hpp"
 #include "firmware/tracking/segmentation.hpp"
 #include "firmware/tracking/user_choice.hpp"
 #include "firmware/tracking/user_points.hpp"
@@ -53,6 +56,11 @@ struct Tracker::State {
   UserChoice choice;
   UserPoints user;
   ExtremityScratch extremities;
+  std::optional<Forest> forest;
+  FeatureImage features;
+  VoteOptions vote_options;
+  VoteScratch votes;
+  JointCandidates candidates;
   JointProposals proposals;
   BodyFitOptions fit_options;
   BodyFit fit;
@@ -60,8 +68,13 @@ struct Tracker::State {
   TrackResult result;
 
   explicit State(const TrackerOptions& o) : options(o) {
-    if (!o.model.empty())
-      throw error_at(o.model.string(), "this tracker takes no model file (give \"\")");
+    if (o.detector == JointDetector::forest) {
+      forest = read_forest(o.model.empty() ? default_forest_path() : o.model);
+    } else if (!o.model.empty()) {
+      throw error_at(o.model.string(),
+                     "a model file with the extremities detector, which takes "
+                     "none (give \"\" or the forest detector)");
+    }
     if (!(o.area.x_min < o.area.x_max && o.area.z_min < o.area.z_max))
       throw error_at("[tracking] play area",
                      fmt::format("expected x_min < x_max and z_min < z_max, got x {} .. {}, "
@@ -76,6 +89,8 @@ struct Tracker::State {
     make_segmentation(segmentation);
     make_user_points(user);
     make_extremity_scratch(extremities);
+    features.depth.assign(kFeaturePixels, kFeatureBackground);
+    make_vote_scratch(votes);
     floor_scratch.histogram.reserve(256);
     floor_scratch.inliers.reserve(kGridCells);
     labels.assign(capture::kDepthPixels, 0);
@@ -192,7 +207,18 @@ struct Tracker::State {
       if (choice.person >= 0) {
         collect_user_points(grid, segmentation.person, static_cast<std::uint8_t>(choice.person + 1),
                             floor_axes, user);
-        extremity_proposals(user, fit.model, extremities, proposals);
+        if (forest) {
+          const PersonBlob& P = segmentation.people[static_cast<Index>(choice.person)];
+          const int f = kGridStep / kFeatureScale;
+          make_feature_image(frame.mm, labels, 1,
+                             FeatureBox{f * P.u0, f * P.v0, f * P.u1 + f - 1, f * P.v1 + f - 1},
+                             features);
+          forest_candidates(*forest, features, user, options.intrinsics, vote_options,
+                            fit.has_last ? &fit.last.position : nullptr, votes, candidates);
+          choose_proposals(candidates, fit, proposals);
+        } else {
+          extremity_proposals(user, fit.model, extremities, proposals);
+        }
         fit_skeleton(proposals, user, options.intrinsics, fit_options, fit, r.skeleton,
                      r.body_confidence, r.limited_joints);
       } else {

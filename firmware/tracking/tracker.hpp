@@ -34,10 +34,19 @@ struct PlayArea {
   double z_min = 0.8, z_max = 3.5;
 };
 
+// Where the fit's joint proposals come from.
+// extremities is the default: the forest trained so far is less accurate on the held-out
+// recordings and 8x slower (README, tracking), so it is there to be trained further, not shipped.
+enum class JointDetector {
+  extremities,  // geodesic extremities (extremities.hpp): no model, breaks on arms at the body
+  forest,       // a trained body-part forest (forest.hpp, joint_votes.hpp): needs a model file
+};
+
 struct TrackerOptions {
   PlayArea area;
   capture::Intrinsics intrinsics;  // capture/sensor_model.hpp
   std::filesystem::path model;     // a trained model file, if the method has one ("" = the default)
+  JointDetector detector = JointDetector::extremities;  // forest needs `model`
   // Frames a followed user may vanish (fully occluded, a segmentation gap) and still be the same
   // user when they reappear where they were; their joints are held as inferred meanwhile.
   int hold_frames = 45;

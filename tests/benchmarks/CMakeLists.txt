@@ -20,6 +20,7 @@ mimic_add_benchmark(blend DEPS mimic_deform_bake mimic_deform_runtime mimic_geom
 mimic_add_benchmark(motion DEPS mimic_motion mimic_config)
 mimic_add_benchmark(render DEPS mimic_deform_bake mimic_render mimic_display mimic_geometry)
 mimic_add_benchmark(simulate DEPS mimic_simulate mimic_capture mimic_geometry)
+mimic_add_benchmark(tracking DEPS mimic_tracking mimic_simulate mimic_capture mimic_geometry)
 mimic_add_benchmark(solver DEPS mimic_deform_quality mimic_deform_bake mimic_deform_runtime
                                 mimic_geometry)
 # The daemon's benchmark runs mimicd under fakenect on recordings the host tool simulates.

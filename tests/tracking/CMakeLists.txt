@@ -19,8 +19,21 @@ if(MIMIC_HOST_TOOLS)
   target_compile_definitions(track_tool_test PRIVATE MIMIC_TOOL="$<TARGET_FILE:mimic>")
   add_dependencies(track_tool_test mimic samples)
 endif()
-# Real Kinect v1 depth from ../shared/data (tests/support/test_data.hpp: skipped, saying so,
-# without it): plausibility.
+# The fit's accuracy on the simulator split's held-out recordings, made in memory once per run;
+# needs the build's sample bodies and Debian's motion capture.
+mimic_add_test(test_tracking_accuracy
+  SOURCES accuracy_test.cpp
+  DEPS mimic_tracking mimic_simulate mimic_capture mimic_core fmt::fmt
+  TIMEOUT 900
+  LABELS slow)
+add_dependencies(test_tracking_accuracy samples)
+# Real Kinect v1 depth from ../shared/data (skipped, saying so, without it): plausibility.
 mimic_add_test(test_tracking_real
   SOURCES real_recording_test.cpp
   DEPS mimic_tracking mimic_capture mimic_core)
+# The body-part forest's file and its training, on one short recording of the split's training
+# side (needs the build's sample bodies and Debian's motion capture).
+mimic_add_test(test_tracking_forest
+  SOURCES forest_test.cpp
+  DEPS mimic_tracking_training mimic_tracking mimic_simulate mimic_core)
+add_dependencies(test_tracking_forest samples)

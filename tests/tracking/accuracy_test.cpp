@@ -1,0 +1,126 @@
+// The fit's accuracy on the simulator split's held-out recordings (simulate/split.hpp: 01_03 and
+// Boxing_Toes on human.off, held-out cameras and seeds, standing, walking in, a passer-by in
+// front, a child), through the full sensor model with clutter, against issue 11's targets:
+//   mpjpe_mm <= 60, pck_10cm >= 0.92, head, hands and feet each pck_10cm >= 0.85,
+//   acquire_frames <= 5, tracked_fraction >= 0.98 while the visitor is fully in view,
+// and no confident wrong joints (tracked but more than 200 mm off) beyond 1 %.
+// The recordings are simulated once per run of this binary, in memory.
+#include <cstdio>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "firmware/simulate/kinect_simulator.hpp"
+#include "firmware/simulate/split.hpp"
+#include "firmware/tracking/track_metrics.hpp"
+#include "firmware/tracking/tracker.hpp"
+
+namespace mimic::tracking {
+namespace {
+
+struct HeldOutRun {
+  std::string name;
+  std::vector<FrameRecord> records;
+  std::vector<TruthFrame> truth;
+  TrackReport report;
+};
+
+// Simulates one recording and tracks it as the daemon would, frame by frame.
+HeldOutRun track_simulated(const simulate::RecordingSpec& rec, simulate::SplitAssets& assets,
+                           int index) {
+  simulate::KinectSimulator sim(simulate::recording_scene(rec, assets));
+  Tracker tracker;
+  HeldOutRun run;
+  run.name =
+      fmt::format("{} ({}, {}, {:.2f} m, camera {:.2f} m tilted {:+.0f})", rec.name, rec.clip,
+                  rec.body, rec.height_m, rec.camera.height_m, rec.camera.tilt_deg);
+  simulate::SimulatedFrame f;
+  capture::DepthFrame frame;
+  frame.mm.resize(capture::kDepthPixels);
+  frame.gravity = capture::gravity_from_accel(sim.accel());
+  for (int k = 0; k < sim.frame_count(); ++k) {
+    sim.render(k, f);
+    frame.raw = f.raw;
+    capture::disparity_to_mm(frame.raw, frame.mm);
+    frame.sequence = static_cast<std::uint64_t>(k);
+    frame.timestamp_us = frame.sequence * 33333;
+    const TrackResult& r = tracker.track(frame);
+    FrameRecord record = record_frame(index * 100000 + k, 0, r, sim.intrinsics());
+    if (record.user_id) record.user_id += static_cast<std::uint32_t>(index) * 1000;
+    run.records.push_back(record);
+    TruthFrame t{index * 100000 + k, {}};
+    for (const simulate::PersonTruth& p : f.people)
+      t.people.push_back(TruthPerson{p.person, p.in_view, p.joints, p.visible});
+    if (!t.people.empty()) run.truth.push_back(t);
+  }
+  run.report = evaluate_tracking(run.records, run.truth, true);
+  return run;
+}
+
+class HeldOut : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    simulate::SplitAssets assets;
+    const std::vector<simulate::RecordingSpec> recs = simulate::held_out_recordings();
+    for (std::size_t i = 0; i < recs.size(); ++i) {
+      runs_.push_back(track_simulated(recs[i], assets, static_cast<int>(i)));
+      all_records_.insert(all_records_.end(), runs_.back().records.begin(),
+                          runs_.back().records.end());
+      all_truth_.insert(all_truth_.end(), runs_.back().truth.begin(), runs_.back().truth.end());
+    }
+    all_ = evaluate_tracking(all_records_, all_truth_, true);
+    for (const HeldOutRun& r : runs_)
+      std::printf("%-70s mpjpe %6.1f  pck %.3f  tracked %.3f  acquire %d  wrong %.4f\n",
+                  r.name.c_str(), r.report.mpjpe_mm.value_or(-1), r.report.pck_10cm.value_or(-1),
+                  r.report.tracked_fraction.value_or(-1), r.report.acquire_frames.value_or(-1),
+                  r.report.confident_wrong.value_or(-1));
+    std::printf("all: mpjpe %.1f mm, pck_10cm %.3f over %d frames\n", all_.mpjpe_mm.value_or(-1),
+                all_.pck_10cm.value_or(-1), all_.accuracy_frames);
+    if (all_.per_joint)
+      for (int j = 0; j < kJointCount; ++j)
+        std::printf("  %-15s mpjpe %6.1f  pck %.3f\n",
+                    std::string(kJointNames[static_cast<std::size_t>(j)]).c_str(),
+                    (*all_.per_joint)[static_cast<std::size_t>(j)].mpjpe_mm,
+                    (*all_.per_joint)[static_cast<std::size_t>(j)].pck_10cm);
+  }
+  static std::vector<HeldOutRun> runs_;
+  static std::vector<FrameRecord> all_records_;
+  static std::vector<TruthFrame> all_truth_;
+  static TrackReport all_;
+};
+std::vector<HeldOutRun> HeldOut::runs_;
+std::vector<FrameRecord> HeldOut::all_records_;
+std::vector<TruthFrame> HeldOut::all_truth_;
+TrackReport HeldOut::all_;
+
+TEST_F(HeldOut, MeanJointErrorAndPckMeetTheTargets) {
+  ASSERT_TRUE(all_.mpjpe_mm && all_.pck_10cm);
+  EXPECT_LE(*all_.mpjpe_mm, 60);
+  EXPECT_GE(*all_.pck_10cm, 0.92);
+}
+
+TEST_F(HeldOut, HeadHandsAndFeetEachMeetTheirTarget) {
+  ASSERT_TRUE(all_.per_joint);
+  for (const Joint j :
+       {Joint::Head, Joint::HandLeft, Joint::HandRight, Joint::FootLeft, Joint::FootRight})
+    EXPECT_GE((*all_.per_joint)[static_cast<std::size_t>(index(j))].pck_10cm, 0.85)
+        << kJointNames[static_cast<std::size_t>(index(j))];
+}
+
+TEST_F(HeldOut, AcquiredWithinFiveFramesAndFollowedWhileInView) {
+  for (const HeldOutRun& r : runs_) {
+    ASSERT_TRUE(r.report.acquire_frames) << r.name;
+    EXPECT_LE(*r.report.acquire_frames, 5) << r.name;
+    ASSERT_TRUE(r.report.tracked_fraction) << r.name;
+    EXPECT_GE(*r.report.tracked_fraction, 0.98) << r.name;
+    EXPECT_EQ(*r.report.wrong_person_frames, 0) << r.name;
+  }
+}
+
+TEST_F(HeldOut, NoConfidentWrongJoints) {
+  ASSERT_TRUE(all_.confident_wrong);
+  EXPECT_LE(*all_.confident_wrong, 0.01);
+}
+
+}  // namespace
+}  // namespace mimic::tracking
