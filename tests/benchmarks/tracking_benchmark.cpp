@@ -1,7 +1,7 @@
 // The skeleton fit's frame on one core (issue 11 budget, Release: frame_ms_median <= 5,
 // frame_ms_p99 <= 10, an empty room <= 1 ms): Tracker::track on a simulated visitor (Boxing_Toes,
-// held out from training, in a cluttered room) with the shipped forest, and on an empty room; each
-// reports the median and 99th percentile of its frames as counters (milliseconds).
+// held out from training, in a cluttered room) with the default detector, and on an empty room;
+// each reports the median and 99th percentile of its frames as counters (milliseconds).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
