@@ -1,13 +1,17 @@
-// `mimic render CHARACTER [--preset P] [--truth truth.csv] [--size WxH] (-o frame.png | -o DIR/)`:
+// `mimic render CHARACTER [--preset P] [--truth truth.csv | --recording DIR] [--size WxH]
+//  (-o frame.png | -o DIR/)`:
 // draws a character offscreen (EGL surfaceless) with the very renderer the kiosk uses, and writes
 // PNGs. CHARACTER is a character config (characters/NAME.toml: its cache, colour and [display]) or
 // a cache file made by `mimic bake` (drawn as baked: model +y up, facing +z, a neutral colour).
 //
+// With --recording DIR (a fakenect dump): the skeleton fit (firmware/tracking) on each depth frame
+// drives the character as it does in mimicd, one PNG a frame.
 // Without --truth: the rest pose, one PNG. With --truth (the truth.csv of `mimic simulate`): every
 // frame's 20 joints go the way they will in mimicd: the joint filter (Eq. 4), the preset's mapping
 // (Eq. 5-7), the reduced solver (Eq. 8-9), X = W R on the GPU, through the scene set-up mimicd
 // runs (firmware/scene); one PNG a frame, DIR/frame_NNNNN.png.
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +23,7 @@
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
+#include "firmware/capture/dump_source.hpp"
 #include "firmware/config/config.hpp"
 #include "firmware/config/handle_regions.hpp"
 #include "firmware/core/atomic_file.hpp"
@@ -36,6 +41,7 @@
 #include "firmware/simulate/scene.hpp"
 #include "firmware/simulate/truth_csv.hpp"
 #include "firmware/tools/support_solver.hpp"
+#include "firmware/tracking/tracker.hpp"
 #include "platform/display/offscreen_surface.hpp"
 
 namespace mimic::tools {
@@ -45,6 +51,7 @@ struct RenderArgs {
   std::string character;
   std::string preset;
   std::string truth;
+  std::string recording;
   std::string size = "1280x720";
   std::string output;
   deform::SolverKind solver = deform::kDefaultSolver;
@@ -87,6 +94,34 @@ std::vector<TruthFrame> read_truth(const std::filesystem::path& path) {
   std::vector<TruthFrame> frames;
   for (std::size_t k = 0; k < skeletons.size(); ++k)
     frames.push_back(TruthFrame{static_cast<int>(k), skeletons[k]});
+  return frames;
+}
+
+// ---- --recording -----------------------------------------------------------------------------
+// The skeleton fit (firmware/tracking) on a fakenect dump's depth, read through the capture's
+// DumpSource as mimicd reads it: the followed user's skeleton a frame (untracked when nobody is
+// followed). A damaged file is skipped, saying so, as `mimic track` does.
+std::vector<TruthFrame> track_recording(const std::filesystem::path& dir) {
+  capture::DumpSource source(dir);
+  if (source.index().depth_count() == 0)
+    throw error_at(dir.string(), "the dump lists no depth frame (d-*.pgm)");
+  tracking::Tracker tracker;
+  std::vector<TruthFrame> frames;
+  for (;;) {
+    capture::SourceEvent ev;
+    try {
+      ev = source.next(std::chrono::milliseconds(1000));
+    } catch (const Error& e) {
+      log::warn("render: skipped a damaged file: {}", e.what());
+      continue;
+    }
+    if (ev.kind == capture::SourceEvent::Kind::finished) break;
+    if (ev.kind != capture::SourceEvent::Kind::frame) continue;
+    Skeleton skeleton = tracker.track(ev.frame).skeleton;
+    skeleton.timestamp_us = ev.frame.timestamp_us;
+    frames.push_back(TruthFrame{static_cast<int>(ev.frame.sequence), skeleton});
+  }
+  if (frames.empty()) throw error_at(dir.string(), "no depth frame could be read");
   return frames;
 }
 
@@ -150,12 +185,13 @@ void run_render(const RenderArgs& a) {
   const Size size = parse_size(a.size);
   const Output output = parse_output(a.output);
   std::vector<TruthFrame> truth;
-  if (!a.truth.empty()) {
+  if (!a.truth.empty() || !a.recording.empty()) {
+    const char* option = a.truth.empty() ? "--recording" : "--truth";
     if (!output.directory)
-      throw error_at("-o", fmt::format("--truth renders a sequence, one PNG a frame: give a "
+      throw error_at("-o", fmt::format("{} renders a sequence, one PNG a frame: give a "
                                        "directory (DIR/), not '{}'",
-                                       a.output));
-    truth = read_truth(a.truth);
+                                       option, a.output));
+    truth = a.truth.empty() ? track_recording(a.recording) : read_truth(a.truth);
   }
   Drawn drawn = load(a, !truth.empty());
 
@@ -193,8 +229,8 @@ void run_render(const RenderArgs& a) {
   }
   const scene::CharacterScene& c = scene::current_character(*drawn.scene);
   log::info("{} with preset {}: {} frames of {}, {}x{} -> {}", a.character,
-            c.presets.front().preset.name, truth.size(), a.truth, size.width, size.height,
-            output.path.string());
+            c.presets.front().preset.name, truth.size(), a.truth.empty() ? a.recording : a.truth,
+            size.width, size.height, output.path.string());
 }
 
 }  // namespace
@@ -212,6 +248,11 @@ void register_render(CLI::App& app) {
   cmd->add_option("--truth", args->truth,
                   "truth.csv of `mimic simulate`: render the whole sequence, one PNG a frame")
       ->check(CLI::ExistingFile);
+  cmd->add_option("--recording", args->recording,
+                  "A fakenect dump (`mimic record`, `mimic simulate`): the skeleton fit on its "
+                  "depth drives the character, one PNG a frame")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--truth");
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT (default 1280x720)");
   cmd->add_option("-o,--output", args->output, "frame.png, or DIR/ for one PNG per frame")
       ->required();

@@ -196,5 +196,43 @@ TEST_F(CmdRender, TruthSequenceMovesTheCharacter) {
   EXPECT_GT(moved.fraction_over, 0.01) << moved.str();
 }
 
+// --recording: the skeleton fit on a simulated recording's depth drives the character (no
+// truth.csv is read): one PNG a frame, and the character does not stay in its rest pose.
+TEST_F(CmdRender, RecordingDrivesTheCharacterFromTheFit) {
+  const fs::path man = fs::path(MIMIC_SAMPLES_DIR) / "meshes" / "man.off";
+  if (!fs::exists(man)) MIMIC_WITHOUT_TEST_DATA() << "sample mesh man.off not fetched";
+  const std::string environment =
+      fmt::format("MIMIC_SAMPLES={} MIMIC_CACHE={}", MIMIC_SAMPLES_DIR, dir_.string());
+  ToolRun r = run(fmt::format("bake {} -o {}", man.string(), (dir_ / "man.cache").string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string character = std::string(MIMIC_SOURCE_DIR) + "/configs/characters/man.toml";
+  const fs::path rec = dir_ / "rec";
+  r =
+      run(fmt::format("simulate --bvh /usr/share/assimp/models/BVH/01_01.bvh --out {} --frames "
+                      "24 --distance 3.0 --seed 3",
+                      rec.string()));
+  ASSERT_EQ(r.status, 0) << r.output;
+  fs::remove(rec / "truth.csv");  // the fit alone drives it
+  const fs::path frames = dir_ / "frames";
+  r = run(fmt::format("render {} --preset man-mirror --recording {} --size 200x150 -o {}/",
+                      character, rec.string(), frames.string()),
+          environment);
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (int f = 0; f < 24; ++f)
+    EXPECT_TRUE(fs::exists(frames / fmt::format("frame_{:05d}.png", f))) << f;
+  r = run(fmt::format("render {} --size 200x150 -o {}", character, (dir_ / "rest.png").string()),
+          environment);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Image rest = read_png(dir_ / "rest.png");
+  const Image last = read_png(frames / "frame_00023.png");
+  EXPECT_GT(compare_images(rest, last).fraction_over, 0.01) << compare_images(rest, last).str();
+
+  // --recording and --truth exclude each other; a folder that is no dump is named.
+  r = run(fmt::format("render {} --recording {} -o {}/", character, dir_.string(), frames.string()),
+          environment);
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find(dir_.string()), std::string::npos) << r.output;
+}
+
 }  // namespace
 }  // namespace mimic::render
