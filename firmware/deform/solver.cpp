@@ -130,7 +130,10 @@ HandleSystem precompute_handles(const SolverSections& s, std::span<const Handle>
     for (int c = 0; c < 3; ++c) identity(4 * t + c, c) = ridge;
   }
   const Eigen::MatrixXd M1 = llt.solve(Eigen::MatrixXd(K));
-  const Eigen::MatrixXd M2 = llt.solve(s.handle_scale * U);
+  // No handles: M2 has no columns (Eigen's triangular solve reads element (0, 0) of an empty
+  // right-hand side, which UBSan rightly refuses).
+  const Eigen::MatrixXd M2 =
+      U.cols() > 0 ? Eigen::MatrixXd(llt.solve(s.handle_scale * U)) : Eigen::MatrixXd(n4, 0);
   const Eigen::MatrixXd m0 = llt.solve(identity);
   HandleSystem sys;
   sys.kind = s.kind;
