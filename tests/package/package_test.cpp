@@ -139,10 +139,12 @@ class ScratchRoot : public ::testing::Test {
     fs::copy_file("/usr/bin/kill", root_ / "usr/bin/kill");
   }
   // dpkg on the scratch root: the package's dependencies are not installed there, and its
-  // scripts run on this machine with DPKG_ROOT set.
+  // scripts run on this machine with DPKG_ROOT set. The cross presets install their own
+  // architecture's package (arm64, armhf) into it: the scratch root is not this machine.
   Shell dpkg(const std::string& args) {
     return run("dpkg --root=" + quoted(root_) +
-               " --force-script-chrootless --force-depends --force-not-root --log=/dev/null " +
+               " --force-script-chrootless --force-depends --force-not-root --force-architecture "
+               "--log=/dev/null " +
                args);
   }
   fs::path root_;
