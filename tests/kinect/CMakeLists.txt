@@ -11,7 +11,7 @@ target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture mimic_simul
   GTest::gtest_main GTest::gmock mimic_warnings)
 # The simulated dumps need man.off; `mimic record` runs as the installer would run it.
 if(MIMIC_HOST_TOOLS)
-  add_dependencies(test_kinect mimic samples)  # it simulates on the sample man.off
+  add_dependencies(test_kinect mimic)
 endif()
 target_include_directories(test_kinect PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(test_kinect PRIVATE
