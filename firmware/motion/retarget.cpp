@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/smoothstep.hpp"
 
 namespace mimic::motion {
 
@@ -13,11 +14,6 @@ namespace {
 constexpr double kDefaultHeightMm = 1700;
 constexpr double kMinHeightMm = 900, kMaxHeightMm = 2300;
 constexpr int kHeightWindow = 60;  // frames averaged before the estimate settles
-
-double smoothstep(double x) {
-  x = std::clamp(x, 0.0, 1.0);
-  return x * x * (3 - 2 * x);
-}
 
 // w of Eq. 5: the rest bbox's extent along the view axes (model units); z the mean of x and y.
 Eigen::Vector3d view_extent(const Eigen::Matrix3d& R, const Eigen::RowVector3d& lo,

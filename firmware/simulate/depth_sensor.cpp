@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/core/random.hpp"
+
 namespace mimic::simulate {
 namespace {
 
@@ -18,30 +20,6 @@ constexpr float kCorrelatedShare = 0.8f;          // of the noise variance (see 
 constexpr float kNoiseScale = 1.425e-6f;  // capture::axial_noise_sigma_mm(z) = kNoiseScale z^2
 constexpr float kDisparityOffset = static_cast<float>(capture::kDisparityOffset);
 constexpr float kInverseDisparityScale = static_cast<float>(1.0 / capture::kDisparityScale);
-
-// splitmix64: fast, good enough for sensor noise, and the same on every platform (std's
-// distributions are not).
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : state_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (state_ += 0x9e3779b97f4a7c15ULL);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-    return z ^ (z >> 31);
-  }
-  float uniform() { return static_cast<float>(next() >> 40) * (1.0f / 16777216.0f); }
-  // Unit-variance, zero-mean, nearly normal (Irwin-Hall: the sum of four uniforms, |x| < 3.46).
-  float normal() {
-    const std::uint64_t r = next();
-    float sum = 0;
-    for (int k = 0; k < 4; ++k) sum += static_cast<float>((r >> (16 * k)) & 0xffff);
-    return (sum * (1.0f / 65536.0f) - 2.0f) * 1.7320508f;
-  }
-
- private:
-  std::uint64_t state_;
-};
 
 // out = the 3x3 box mean of in (edges clamped), via `tmp`.
 void box_filter_3x3(const std::vector<float>& in, std::vector<float>& out,
@@ -83,7 +61,7 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
   // the noise is a spatially correlated part (white noise box-filtered over 3x3, rescaled to unit
   // variance) plus an independent part, kCorrelatedShare of the variance in the first.
   scratch.white.resize(kDepthPixels);
-  for (float& w : scratch.white) w = rng.normal();
+  for (float& w : scratch.white) w = rng.near_normal_float();
   box_filter_3x3(scratch.white, scratch.smooth, scratch.blur);
   const float* smooth = scratch.smooth.data();
   const float* shadow = projector.z.data();  // what the projector sees first, per pixel
@@ -97,7 +75,7 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
       const float cosine = c[i];
       if (cosine < kGrazingAll) continue;
       if (cosine < kGrazingStart &&
-          rng.uniform() < (kGrazingStart - cosine) / (kGrazingStart - kGrazingAll))
+          rng.uniform_float() < (kGrazingStart - cosine) / (kGrazingStart - kGrazingAll))
         continue;
       // The projector's ray to this point (same row, column u + fx b / z): a nearer surface there
       // means the point lies in its shadow.
@@ -115,10 +93,10 @@ void sense_depth(const capture::Intrinsics& K, const DepthImage& camera,
           beyond(i - 1) || beyond(i + 1) || beyond(i - kDepthWidth) || beyond(i + kDepthWidth);
       const bool second = !boundary && (beyond(i - 2) || beyond(i + 2) ||
                                         beyond(i - 2 * kDepthWidth) || beyond(i + 2 * kDepthWidth));
-      if (boundary && rng.uniform() < kErodeProbability) continue;
-      if (second && rng.uniform() < kErodeSecondProbability) continue;
+      if (boundary && rng.uniform_float() < kErodeProbability) continue;
+      if (second && rng.uniform_float() < kErodeSecondProbability) continue;
       const float grazing = 1.0f + 2.0f * (1.0f - cosine) * (1.0f - cosine);
-      const float n = a * smooth[i] + b * rng.normal();
+      const float n = a * smooth[i] + b * rng.near_normal_float();
       const float noisy = depth + kNoiseScale * depth * depth * grazing * n;
       // capture::mm_to_disparity, in float (the noise dwarfs the rounding differences).
       const float d = (1000.0f / noisy - kDisparityOffset) * kInverseDisparityScale + 0.5f;

@@ -12,6 +12,7 @@
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
+#include "firmware/core/smoothstep.hpp"
 #include "firmware/simulate/truth_csv.hpp"
 
 namespace mimic::simulate {
@@ -26,11 +27,6 @@ constexpr std::uint32_t kTicksPerFrame = 2000000;  // 60 MHz / 30 Hz
 // The walk cycle blends in between these speeds over the floor (mm/s): below, a person shuffles or
 // turns on the spot; above, they walk.
 constexpr double kWalkFrom = 150, kWalkFull = 600;
-
-double smoothstep(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * (3 - 2 * s);
-}
 
 double lowest_foot(const KinectJoints& J) {
   return std::min({J(index(Joint::FootLeft), 1), J(index(Joint::FootRight), 1),

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "firmware/core/smoothstep.hpp"
+
 namespace mimic::simulate {
 namespace {
 
@@ -13,16 +15,8 @@ constexpr double kMaxElbowFlexion = 150.0 * M_PI / 180.0;
 constexpr double kMaxKneeFlexion = 145.0 * M_PI / 180.0;
 constexpr double kStanceShare = 0.6;  // of a walk cycle, each foot on the ground
 
-Vec3 at(const KinectJoints& J, Joint j) {
-  return J.row(index(j)).transpose();
-}
 void put(KinectJoints& J, Joint j, const Vec3& p) {
   J.row(index(j)) = p.transpose();
-}
-
-double smoothstep(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * (3 - 2 * s);
 }
 
 // The highest z of the body's surface near height y, within |x| < half_width, less the z of the
@@ -71,11 +65,11 @@ Mat3 rotation(const Vec3& axis, double radians) {
 BodyMeasures measure_body(const BodyRig& rig) {
   BodyMeasures m;
   const KinectJoints& J = rig.joints;
-  const Vec3 hc = at(J, Joint::HipCenter);
+  const Vec3 hc = joint_at(J, Joint::HipCenter);
   const Eigen::RowVector3d shift(hc.x(), 0, hc.z());
   const geometry::Vertices V = rig.V.rowwise() - shift;
   m.height = rig.V.col(1).maxCoeff() - rig.V.col(1).minCoeff();
-  const auto len = [&](Joint a, Joint b) { return (at(J, a) - at(J, b)).norm(); };
+  const auto len = [&](Joint a, Joint b) { return (joint_at(J, a) - joint_at(J, b)).norm(); };
   m.upper_arm = 0.5 * (len(Joint::ShoulderLeft, Joint::ElbowLeft) +
                        len(Joint::ShoulderRight, Joint::ElbowRight));
   m.forearm =
@@ -85,23 +79,24 @@ BodyMeasures measure_body(const BodyRig& rig) {
   m.thigh = 0.5 * (len(Joint::HipLeft, Joint::KneeLeft) + len(Joint::HipRight, Joint::KneeRight));
   m.shin =
       0.5 * (len(Joint::KneeLeft, Joint::AnkleLeft) + len(Joint::KneeRight, Joint::AnkleRight));
-  m.foot = 0.5 * (at(J, Joint::FootLeft) - at(J, Joint::AnkleLeft) + at(J, Joint::FootRight) -
-                  at(J, Joint::AnkleRight));
+  m.foot = 0.5 * (joint_at(J, Joint::FootLeft) - joint_at(J, Joint::AnkleLeft) +
+                  joint_at(J, Joint::FootRight) - joint_at(J, Joint::AnkleRight));
   m.foot.x() = 0;  // straight ahead; foot_yaw turns it out
   // The rest skeleton the poses start from, made symmetric and square: a mesh's rest pose may
   // stand mid-stride with its pelvis and chest turned (man.off's are, some 11 degrees), and the
   // poses must not inherit that. Heights and the torso's depth offsets are the rig's; the limbs
   // hang straight.
-  const auto mid = [&](Joint l, Joint r) { return Vec3(0.5 * (at(J, l) + at(J, r))); };
+  const auto mid = [&](Joint l, Joint r) { return Vec3(0.5 * (joint_at(J, l) + joint_at(J, r))); };
   const double hip_half = 0.5 * len(Joint::HipLeft, Joint::HipRight);
   const double shoulder_half = 0.5 * len(Joint::ShoulderLeft, Joint::ShoulderRight);
   const Vec3 hips = mid(Joint::HipLeft, Joint::HipRight) - hc;
   const Vec3 shoulders = mid(Joint::ShoulderLeft, Joint::ShoulderRight) - hc;
-  const double ankle_y = 0.5 * (at(J, Joint::AnkleLeft).y() + at(J, Joint::AnkleRight).y());
+  const double ankle_y =
+      0.5 * (joint_at(J, Joint::AnkleLeft).y() + joint_at(J, Joint::AnkleRight).y());
   KinectJoints& R = m.rest;
   const auto put_rest = [&](Joint j, const Vec3& p) { R.row(index(j)) = p.transpose(); };
   const auto centre = [&](Joint j) {
-    const Vec3 p = at(J, j) - hc;
+    const Vec3 p = joint_at(J, j) - hc;
     return Vec3(0, hc.y() + p.y(), p.z());
   };
   put_rest(Joint::HipCenter, Vec3(0, hc.y(), 0));
@@ -126,7 +121,7 @@ BodyMeasures measure_body(const BodyRig& rig) {
     put_rest(left ? Joint::FootLeft : Joint::FootRight, ankle + m.foot);
   }
   m.shoulder_half_width = shoulder_half;
-  const Vec3 spine = at(R, Joint::Spine), sc = at(R, Joint::ShoulderCenter);
+  const Vec3 spine = joint_at(R, Joint::Spine), sc = joint_at(R, Joint::ShoulderCenter);
   const double band = 0.015 * m.height, half = 0.5 * m.shoulder_half_width;
   m.chest_front =
       front_at(V, spine.y() + 0.6 * (sc.y() - spine.y()), band, half, spine, sc, 0.07 * m.height);
@@ -139,19 +134,19 @@ PoseTargets standing_targets(const BodyMeasures& body) {
   const KinectJoints& J = body.rest;
   const double H = body.height;
   PoseTargets t;
-  t.pelvis = at(J, Joint::HipCenter);
+  t.pelvis = joint_at(J, Joint::HipCenter);
   const Joint shoulder[2] = {Joint::ShoulderLeft, Joint::ShoulderRight};
   const Joint hip[2] = {Joint::HipLeft, Joint::HipRight};
   const Joint ankle[2] = {Joint::AnkleLeft, Joint::AnkleRight};
   for (std::size_t s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;  // the person's left is +x
-    const Vec3 sh = at(J, shoulder[s]);
+    const Vec3 sh = joint_at(J, shoulder[s]);
     // The hanging wrist clears the hip and the thigh beside it.
     const double x =
-        side * std::max(std::abs(sh.x()) + 0.03 * H, std::abs(at(J, hip[s]).x()) + 0.07 * H);
+        side * std::max(std::abs(sh.x()) + 0.03 * H, std::abs(joint_at(J, hip[s]).x()) + 0.07 * H);
     t.wrist[s] = Vec3(x, sh.y() - 0.97 * (body.upper_arm + body.forearm), sh.z() + 0.01 * H);
     t.elbow_pole[s] = Vec3(side * 0.3, 0, -1);
-    t.ankle[s] = at(J, ankle[s]);
+    t.ankle[s] = joint_at(J, ankle[s]);
     t.knee_pole[s] = Vec3(0, 0, 1);
     t.foot_yaw[s] = side * 0.12;
   }
@@ -164,8 +159,8 @@ void settle_pelvis(const BodyMeasures& body, PoseTargets& t, double extension) {
   const Joint hip[2] = {Joint::HipLeft, Joint::HipRight};
   double drop = 0;
   for (std::size_t s = 0; s < 2; ++s) {
-    const Vec3 h =
-        t.pelvis + t.pelvis_rotation * (at(body.rest, hip[s]) - at(body.rest, Joint::HipCenter));
+    const Vec3 h = t.pelvis + t.pelvis_rotation * (joint_at(body.rest, hip[s]) -
+                                                   joint_at(body.rest, Joint::HipCenter));
     const Vec3 d = h - t.ankle[s];
     const double across = std::hypot(d.x(), d.z());
     const double height = across < leg ? std::sqrt(leg * leg - across * across) : 0.0;
@@ -179,12 +174,12 @@ KinectJoints pose_joints(const BodyMeasures& body, const PoseTargets& t) {
   KinectJoints J = KinectJoints::Zero();
   const Mat3 Rp = t.pelvis_rotation, Rc = Rp * t.spine_rotation, Rh = Rc * t.head_rotation;
   const Vec3 hc = t.pelvis;
-  const auto from = [&](Joint j, Joint base) { return Vec3(at(R, j) - at(R, base)); };
+  const auto from = [&](Joint j, Joint base) { return Vec3(joint_at(R, j) - joint_at(R, base)); };
   put(J, Joint::HipCenter, hc);
   put(J, Joint::Spine, hc + Rp * from(Joint::Spine, Joint::HipCenter));
   put(J, Joint::HipLeft, hc + Rp * from(Joint::HipLeft, Joint::HipCenter));
   put(J, Joint::HipRight, hc + Rp * from(Joint::HipRight, Joint::HipCenter));
-  const Vec3 sc = at(J, Joint::Spine) + Rc * from(Joint::ShoulderCenter, Joint::Spine);
+  const Vec3 sc = joint_at(J, Joint::Spine) + Rc * from(Joint::ShoulderCenter, Joint::Spine);
   put(J, Joint::ShoulderCenter, sc);
   put(J, Joint::ShoulderLeft, sc + Rc * from(Joint::ShoulderLeft, Joint::ShoulderCenter));
   put(J, Joint::ShoulderRight, sc + Rc * from(Joint::ShoulderRight, Joint::ShoulderCenter));
@@ -200,7 +195,7 @@ KinectJoints pose_joints(const BodyMeasures& body, const PoseTargets& t) {
   const Joint foot[2] = {Joint::FootLeft, Joint::FootRight};
   const double yaw = heading(Rp);
   for (std::size_t s = 0; s < 2; ++s) {
-    const auto [e, w] = two_bone(at(J, shoulder[s]), t.wrist[s], body.upper_arm, body.forearm,
+    const auto [e, w] = two_bone(joint_at(J, shoulder[s]), t.wrist[s], body.upper_arm, body.forearm,
                                  t.elbow_pole[s], kMaxElbowFlexion);
     put(J, elbow[s], e);
     put(J, wrist[s], w);
@@ -209,8 +204,8 @@ KinectJoints pose_joints(const BodyMeasures& body, const PoseTargets& t) {
     Vec3 hinge = forearm.cross(t.elbow_pole[s]);
     if (hinge.norm() < 1e-6) hinge = forearm.unitOrthogonal();
     put(J, hand[s], w + rotation(hinge, t.wrist_bend[s]) * forearm * body.hand);
-    const auto [k, a] =
-        two_bone(at(J, hip[s]), t.ankle[s], body.thigh, body.shin, t.knee_pole[s], kMaxKneeFlexion);
+    const auto [k, a] = two_bone(joint_at(J, hip[s]), t.ankle[s], body.thigh, body.shin,
+                                 t.knee_pole[s], kMaxKneeFlexion);
     put(J, knee[s], k);
     put(J, ankle[s], a);
     put(J, foot[s], a + rotation(Vec3::UnitY(), yaw + t.foot_yaw[s]) * body.foot);
@@ -268,7 +263,7 @@ PoseTargets walk_targets(const BodyMeasures& body, double phase) {
   const double turn = 0.07 * (forward[1] - forward[0]) * 0.5;
   t.pelvis_rotation = rotation(Vec3::UnitY(), turn);
   t.pelvis.x() += 0.01 * H * std::cos(cycle);
-  t.pelvis.y() = at(body.rest, Joint::HipCenter).y();
+  t.pelvis.y() = joint_at(body.rest, Joint::HipCenter).y();
   settle_pelvis(body, t);
   t.pelvis.y() -= 0.008 * H * (1 + std::cos(2 * cycle));
   t.spine_rotation = rotation(Vec3::UnitY(), -1.6 * turn) * rotation(Vec3::UnitX(), 0.05);

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/smoothstep.hpp"
 
 namespace mimic::simulate {
 namespace {
@@ -14,15 +15,6 @@ using Vec3 = Eigen::Vector3d;
 using Mat3 = Eigen::Matrix3d;
 
 constexpr double kDegree = M_PI / 180.0;
-
-Vec3 at(const KinectJoints& J, Joint j) {
-  return J.row(index(j)).transpose();
-}
-
-double smoothstep(double s) {
-  s = std::clamp(s, 0.0, 1.0);
-  return s * s * (3 - 2 * s);
-}
 
 // The torso, legs and head of a pose: a weight shift, a small turn of the pelvis, the chest bent,
 // twisted and leant, the head turned and nodded, the feet placed.
@@ -39,7 +31,7 @@ void sample_torso_and_legs(const BodyMeasures& body, Random& r, PoseTargets& t, 
   const Joint hip[2] = {Joint::HipLeft, Joint::HipRight};
   for (std::size_t s = 0; s < 2; ++s) {
     const double side = s == 0 ? 1.0 : -1.0;
-    const Vec3 h = at(body.rest, hip[s]);
+    const Vec3 h = joint_at(body.rest, hip[s]);
     t.ankle[s].x() = side * std::max(0.25 * std::abs(h.x()), r.uniform(0.04, 0.07) * H);
     t.ankle[s].z() = r.uniform(-0.04, 0.06) * H;
     t.foot_yaw[s] = side * r.uniform(0.03, 0.35);
@@ -54,16 +46,16 @@ struct Chest {
 };
 Chest chest_of(const BodyMeasures& body, const PoseTargets& t) {
   const KinectJoints J = pose_joints(body, t);
-  return {at(J, Joint::ShoulderCenter),
+  return {joint_at(J, Joint::ShoulderCenter),
           t.pelvis_rotation * t.spine_rotation,
-          {at(J, Joint::ShoulderLeft), at(J, Joint::ShoulderRight)}};
+          {joint_at(J, Joint::ShoulderLeft), joint_at(J, Joint::ShoulderRight)}};
 }
 
 // A hanging arm, a little forward or out.
 void hang(const BodyMeasures& body, const Chest& c, std::size_t s, Random& r, PoseTargets& t) {
   const double side = s == 0 ? 1.0 : -1.0, H = body.height;
   const Vec3 offset = standing_targets(body).wrist[s] -
-                      at(body.rest, s == 0 ? Joint::ShoulderLeft : Joint::ShoulderRight);
+                      joint_at(body.rest, s == 0 ? Joint::ShoulderLeft : Joint::ShoulderRight);
   const Vec3 local(offset.x() + side * r.uniform(0.0, 0.05) * H, offset.y() * r.uniform(0.93, 1.0),
                    offset.z() + r.uniform(-0.03, 0.09) * H);
   t.wrist[s] = c.shoulder[s] + c.rotation * local;
@@ -128,7 +120,7 @@ void hand_on_hip(const BodyMeasures& body, const PoseTargets& pose, std::size_t 
                  PoseTargets& t) {
   const double side = s == 0 ? 1.0 : -1.0, H = body.height;
   const KinectJoints J = pose_joints(body, pose);
-  const Vec3 hip = at(J, s == 0 ? Joint::HipLeft : Joint::HipRight);
+  const Vec3 hip = joint_at(J, s == 0 ? Joint::HipLeft : Joint::HipRight);
   const Mat3 pelvis = pose.pelvis_rotation;
   t.wrist[s] = hip + pelvis * Vec3(side * (0.045 + r.uniform(0.0, 0.015)) * H,
                                    r.uniform(0.05, 0.08) * H, r.uniform(-0.02, 0.02) * H);
@@ -181,7 +173,7 @@ PoseTargets sample_pose(const BodyMeasures& body, PoseKind kind, Random& r) {
     }
   } else {
     sample_torso_and_legs(body, r, t, -5, kind == PoseKind::reach ? 20 : 10);
-    t.pelvis.y() = at(body.rest, Joint::HipCenter).y();
+    t.pelvis.y() = joint_at(body.rest, Joint::HipCenter).y();
     settle_pelvis(body, t);
   }
   const Chest c = chest_of(body, t);

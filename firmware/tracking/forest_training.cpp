@@ -10,28 +10,13 @@
 
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
+#include "firmware/core/random.hpp"
 
 namespace mimic::tracking {
 namespace {
 
 using Index = std::size_t;
 using Histogram = std::array<double, kBodyParts>;
-
-class Random {
- public:
-  explicit Random(std::uint64_t seed) : s_(seed) {}
-  std::uint64_t next() {
-    std::uint64_t z = (s_ += 0x9E3779B97F4A7C15ULL);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
-    return z ^ (z >> 31);
-  }
-  double uniform() { return static_cast<double>(next() >> 11) * (1.0 / 9007199254740992.0); }
-  Index below(Index n) { return static_cast<Index>(next() % n); }
-
- private:
-  std::uint64_t s_;
-};
 
 double entropy(const Histogram& h) {
   double total = 0;
@@ -47,14 +32,6 @@ double sum(const Histogram& h) {
   double s = 0;
   for (const double v : h) s += v;
   return s;
-}
-
-// splitmix64 of a value: per-node generator seeds.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
 }
 
 // A node of the tree being built, named by its path (the root 1, children 2k and 2k + 1): its
@@ -262,7 +239,7 @@ struct Worker {
   // Builds one node; returns the children's tasks (none for a leaf).
   int process(const Task& t, std::array<Task, 2>& children, Built& out) {
     const ForestTrainingOptions& o = tree.o;
-    rng = Random(mix(tree.seed ^ mix(t.key)));
+    rng = Random(splitmix64(tree.seed ^ splitmix64(t.key)));
     out.key = t.key;
     const Index m = t.end - t.begin;
     Split split;
@@ -383,7 +360,7 @@ Forest train_forest(const TrainingSet& set, const ForestTrainingOptions& o) {
       o.samples_per_tree > 0 ? static_cast<Index>(o.samples_per_tree) : set.samples.size();
   Forest f;
   for (int t = 0; t < o.trees; ++t) {
-    Tree tree(set, o, mix(o.seed * std::uint64_t{1000003} + static_cast<std::uint64_t>(t)));
+    Tree tree(set, o, splitmix64(o.seed * std::uint64_t{1000003} + static_cast<std::uint64_t>(t)));
     std::vector<ForestNode> nodes;
     std::vector<ForestLeaf> leaves;
     train_tree(tree, n, std::max(1, o.threads), nodes, leaves);

@@ -6,6 +6,7 @@
 #include <thread>
 
 #include "firmware/core/log.hpp"
+#include "firmware/core/random.hpp"
 #include "firmware/simulate/kinect_simulator.hpp"
 #include "firmware/tracking/tracker.hpp"
 
@@ -15,14 +16,6 @@ namespace {
 using Index = std::size_t;
 using Joints = Eigen::Matrix<float, kJointCount, 3, Eigen::RowMajor>;
 using J = Joint;
-
-// splitmix64: the same numbers everywhere.
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9E3779B97F4A7C15ULL;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
-  return x ^ (x >> 31);
-}
 
 // Capsule radius of the bone ending at joint j, over the stature (a body of girth 1).
 double bone_radius(int j) {
@@ -77,7 +70,7 @@ void simulate_one(const simulate::RecordingSpec& rec, const simulate::SceneSpec&
   frame.gravity = capture::gravity_from_accel(sim.accel());
   FeatureImage image;
   std::vector<int> pixels;
-  std::uint64_t rng = mix(o.seed ^ mix(index + 1));
+  std::uint64_t rng = splitmix64(o.seed ^ splitmix64(index + 1));
   const capture::Intrinsics Kf = feature_intrinsics(sim.intrinsics());
   // Does the 2x2 block of feature pixel (x, y) show the visitor (person 0)?
   const auto visitor_at = [&](int x, int y) {
@@ -118,7 +111,7 @@ void simulate_one(const simulate::RecordingSpec& rec, const simulate::SceneSpec&
     // A random subset of the user's pixels (a partial Fisher-Yates shuffle).
     const Index take = std::min(pixels.size(), static_cast<Index>(o.pixels_per_frame));
     for (Index i = 0; i < take; ++i) {
-      rng = mix(rng);
+      rng = splitmix64(rng);
       const Index pick = i + static_cast<Index>(rng % (pixels.size() - i));
       std::swap(pixels[i], pixels[pick]);
       const int x = pixels[i] % kFeatureWidth, y = pixels[i] / kFeatureWidth;
