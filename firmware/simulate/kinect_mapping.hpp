@@ -42,6 +42,10 @@ struct KinectMapping {
 KinectMapping map_to_kinect(const BvhClip& clip);
 
 using KinectJoints = Eigen::Matrix<double, kJointCount, 3, Eigen::RowMajor>;
+// Joint j's position in J.
+inline Eigen::Vector3d joint_at(const KinectJoints& J, Joint j) {
+  return J.row(index(j)).transpose();
+}
 // The 20 joints in the clip's own frame and unit for the given joint frames.
 KinectJoints kinect_joints(const KinectMapping& mapping, const JointFrames& frames);
 

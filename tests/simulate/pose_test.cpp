@@ -16,16 +16,13 @@ namespace mimic::simulate {
 namespace {
 using Vec3 = Eigen::Vector3d;
 
-Vec3 at(const KinectJoints& J, Joint j) {
-  return J.row(index(j)).transpose();
-}
 double bone(const KinectJoints& J, int j) {
   return (J.row(j) - J.row(kJointParent[static_cast<std::size_t>(j)])).norm();
 }
 // The angle (degrees) between the bones parent->j and j->child: 0 when straight.
 double flexion(const KinectJoints& J, Joint parent, Joint j, Joint child) {
-  const Vec3 a = (at(J, j) - at(J, parent)).normalized(),
-             b = (at(J, child) - at(J, j)).normalized();
+  const Vec3 a = (joint_at(J, j) - joint_at(J, parent)).normalized(),
+             b = (joint_at(J, child) - joint_at(J, j)).normalized();
   return std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * 180 / M_PI;
 }
 
@@ -37,8 +34,8 @@ const BodyMeasures& man_body() {
 TEST(PoseModel, MeasuresTheRig) {
   const BodyMeasures& b = man_body();
   EXPECT_NEAR(b.height, 1750, 1);
-  EXPECT_NEAR(at(b.rest, Joint::HipCenter).x(), 0, 1e-9);
-  EXPECT_NEAR(at(b.rest, Joint::HipCenter).z(), 0, 1e-9);
+  EXPECT_NEAR(joint_at(b.rest, Joint::HipCenter).x(), 0, 1e-9);
+  EXPECT_NEAR(joint_at(b.rest, Joint::HipCenter).z(), 0, 1e-9);
   EXPECT_NEAR((b.upper_arm + b.forearm) / b.height, 0.33, 0.06);
   EXPECT_NEAR((b.thigh + b.shin) / b.height, 0.47, 0.05);
   // The chest's and belly's surface lies some 6-15 cm before the spine.
@@ -57,28 +54,30 @@ TEST(PoseModel, StandingKeepsBonesFeetAndHangsTheArms) {
   EXPECT_NEAR(bone(b.rest, index(Joint::KneeLeft)), b.thigh, 1e-6);
   EXPECT_NEAR(bone(b.rest, index(Joint::AnkleRight)), b.shin, 1e-6);
   EXPECT_NEAR(bone(b.rest, index(Joint::WristLeft)), b.forearm, 1e-6);
-  EXPECT_NEAR(at(b.rest, Joint::ShoulderLeft).x(), -at(b.rest, Joint::ShoulderRight).x(), 1e-9);
-  EXPECT_NEAR(at(b.rest, Joint::ShoulderLeft).z(), at(b.rest, Joint::ShoulderRight).z(), 1e-9);
-  EXPECT_NEAR(at(b.rest, Joint::HipLeft).z(), at(b.rest, Joint::HipRight).z(), 1e-9);
-  EXPECT_NEAR(at(J, Joint::AnkleLeft).y(), at(b.rest, Joint::AnkleLeft).y(), 1.0);
-  EXPECT_LT(at(J, Joint::WristLeft).y(), at(J, Joint::HipCenter).y());
-  EXPECT_GT(at(J, Joint::WristLeft).x(), at(J, Joint::HipLeft).x());  // left is +x
-  EXPECT_LT(at(J, Joint::WristRight).x(), at(J, Joint::HipRight).x());
+  EXPECT_NEAR(joint_at(b.rest, Joint::ShoulderLeft).x(),
+              -joint_at(b.rest, Joint::ShoulderRight).x(), 1e-9);
+  EXPECT_NEAR(joint_at(b.rest, Joint::ShoulderLeft).z(), joint_at(b.rest, Joint::ShoulderRight).z(),
+              1e-9);
+  EXPECT_NEAR(joint_at(b.rest, Joint::HipLeft).z(), joint_at(b.rest, Joint::HipRight).z(), 1e-9);
+  EXPECT_NEAR(joint_at(J, Joint::AnkleLeft).y(), joint_at(b.rest, Joint::AnkleLeft).y(), 1.0);
+  EXPECT_LT(joint_at(J, Joint::WristLeft).y(), joint_at(J, Joint::HipCenter).y());
+  EXPECT_GT(joint_at(J, Joint::WristLeft).x(), joint_at(J, Joint::HipLeft).x());  // left is +x
+  EXPECT_LT(joint_at(J, Joint::WristRight).x(), joint_at(J, Joint::HipRight).x());
 }
 
 TEST(PoseModel, InverseKinematicsReachesWhatItCanAndNoFurther) {
   const BodyMeasures& b = man_body();
   PoseTargets t = standing_targets(b);
-  const Vec3 shoulder = at(b.rest, Joint::ShoulderLeft);
+  const Vec3 shoulder = joint_at(b.rest, Joint::ShoulderLeft);
   t.wrist[0] = shoulder + Vec3(0.1, 0.2, 0.3).normalized() * 0.7 * (b.upper_arm + b.forearm);
   KinectJoints J = pose_joints(b, t);
-  EXPECT_LT((at(J, Joint::WristLeft) - t.wrist[0]).norm(), 1e-6);
+  EXPECT_LT((joint_at(J, Joint::WristLeft) - t.wrist[0]).norm(), 1e-6);
   EXPECT_NEAR(bone(J, index(Joint::ElbowLeft)), b.upper_arm, 1e-6);
   EXPECT_NEAR(bone(J, index(Joint::WristLeft)), b.forearm, 1e-6);
   // Too far: the arm points at the target at full length.
   t.wrist[0] = shoulder + Vec3(0, 0, 3 * b.height);
   J = pose_joints(b, t);
-  EXPECT_NEAR((at(J, Joint::WristLeft) - shoulder).norm(), b.upper_arm + b.forearm,
+  EXPECT_NEAR((joint_at(J, Joint::WristLeft) - shoulder).norm(), b.upper_arm + b.forearm,
               0.01 * b.height);
   EXPECT_LT(flexion(J, Joint::ShoulderLeft, Joint::ElbowLeft, Joint::WristLeft), 8);
   // Too near: the elbow stops at 150 degrees.
@@ -110,49 +109,49 @@ TEST(PoseSampler, EveryKindIsAPlausiblePose) {
         ASSERT_LE(flexion(J, h, k, a), 145.5) << name;
       ASSERT_GT(J.col(1).minCoeff(), 0) << name << ": a joint below the floor";
       // The wrists stay out of the torso: farther from the spine's line than its surface.
-      const Vec3 lo = at(J, Joint::HipCenter), hi = at(J, Joint::ShoulderCenter);
+      const Vec3 lo = joint_at(J, Joint::HipCenter), hi = joint_at(J, Joint::ShoulderCenter);
       for (Joint w : {Joint::WristLeft, Joint::WristRight}) {
-        const Vec3 p = at(J, w);
+        const Vec3 p = joint_at(J, w);
         const double s = std::clamp((p - lo).dot(hi - lo) / (hi - lo).squaredNorm(), 0.0, 1.0);
         ASSERT_GT((p - (lo + s * (hi - lo))).norm(), 0.9 * std::min(b.chest_front, b.belly_front))
             << name << " draw " << n;
       }
-      const Vec3 wl = at(J, Joint::WristLeft), wr = at(J, Joint::WristRight);
-      const Vec3 sc = at(J, Joint::ShoulderCenter), head = at(J, Joint::Head);
+      const Vec3 wl = joint_at(J, Joint::WristLeft), wr = joint_at(J, Joint::WristRight);
+      const Vec3 sc = joint_at(J, Joint::ShoulderCenter), head = joint_at(J, Joint::Head);
       switch (static_cast<PoseKind>(kind)) {
         case PoseKind::arms_crossed:
           // Each wrist across the chest's midline, in front of it, the forearms crossing.
-          EXPECT_LT((wl - sc).dot(at(J, Joint::ShoulderLeft) - sc), 0) << n;
-          EXPECT_LT((wr - sc).dot(at(J, Joint::ShoulderRight) - sc), 0) << n;
+          EXPECT_LT((wl - sc).dot(joint_at(J, Joint::ShoulderLeft) - sc), 0) << n;
+          EXPECT_LT((wr - sc).dot(joint_at(J, Joint::ShoulderRight) - sc), 0) << n;
           EXPECT_GT(wl.z() - sc.z(), 0.5 * b.chest_front) << n;
           break;
         case PoseKind::hands_front:
           EXPECT_LT((wl - wr).norm(), 0.15 * H) << n;
-          EXPECT_GT(0.5 * (wl + wr).z() - at(J, Joint::Spine).z(), b.belly_front) << n;
+          EXPECT_GT(0.5 * (wl + wr).z() - joint_at(J, Joint::Spine).z(), b.belly_front) << n;
           break;
         case PoseKind::arms_up:
           EXPECT_GT(std::max(wl.y(), wr.y()), head.y()) << n;
           break;
         case PoseKind::reach:
-          EXPECT_GT(std::max((wl - at(J, Joint::ShoulderLeft)).norm(),
-                             (wr - at(J, Joint::ShoulderRight)).norm()),
+          EXPECT_GT(std::max((wl - joint_at(J, Joint::ShoulderLeft)).norm(),
+                             (wr - joint_at(J, Joint::ShoulderRight)).norm()),
                     0.8 * (b.upper_arm + b.forearm))
               << n;
           break;
         case PoseKind::crouch:
-          EXPECT_LT(at(J, Joint::HipCenter).y(),
-                    at(b.rest, Joint::HipCenter).y() - 0.1 * (b.thigh + b.shin))
+          EXPECT_LT(joint_at(J, Joint::HipCenter).y(),
+                    joint_at(b.rest, Joint::HipCenter).y() - 0.1 * (b.thigh + b.shin))
               << n;
           EXPECT_GT(flexion(J, Joint::HipLeft, Joint::KneeLeft, Joint::AnkleLeft), 30) << n;
           break;
         case PoseKind::hands_on_hips:
-          EXPECT_LT(
-              std::min((wl - at(J, Joint::HipLeft)).norm(), (wr - at(J, Joint::HipRight)).norm()),
-              0.13 * H)
+          EXPECT_LT(std::min((wl - joint_at(J, Joint::HipLeft)).norm(),
+                             (wr - joint_at(J, Joint::HipRight)).norm()),
+                    0.13 * H)
               << n;
           break;
         case PoseKind::stand:
-          EXPECT_LT(std::max(wl.y(), wr.y()), at(J, Joint::Spine).y()) << n;
+          EXPECT_LT(std::max(wl.y(), wr.y()), joint_at(J, Joint::Spine).y()) << n;
           break;
       }
     }
@@ -198,20 +197,20 @@ TEST(PoseSampler, ParsesKindsByName) {
 
 TEST(Walk, FeetAlternateOnTheFloorWithTheLegsInReach) {
   const BodyMeasures& b = man_body();
-  const double floor = at(b.rest, Joint::AnkleLeft).y();
+  const double floor = joint_at(b.rest, Joint::AnkleLeft).y();
   int left_up = 0, right_up = 0, both_up = 0;
   for (int k = 0; k < 60; ++k) {
     const double phase = k / 60.0;
     const PoseTargets t = walk_targets(b, phase);
     const KinectJoints J = pose_joints(b, t);
-    const bool l = at(J, Joint::AnkleLeft).y() > floor + 5,
-               r = at(J, Joint::AnkleRight).y() > floor + 5;
+    const bool l = joint_at(J, Joint::AnkleLeft).y() > floor + 5,
+               r = joint_at(J, Joint::AnkleRight).y() > floor + 5;
     left_up += l;
     right_up += r;
     both_up += l && r;
     // The IK reaches the targets: no leg is stretched past its length.
-    EXPECT_LT((at(J, Joint::AnkleLeft) - t.ankle[0]).norm(), 1.0) << phase;
-    EXPECT_LT((at(J, Joint::AnkleRight) - t.ankle[1]).norm(), 1.0) << phase;
+    EXPECT_LT((joint_at(J, Joint::AnkleLeft) - t.ankle[0]).norm(), 1.0) << phase;
+    EXPECT_LT((joint_at(J, Joint::AnkleRight) - t.ankle[1]).norm(), 1.0) << phase;
   }
   EXPECT_GT(left_up, 15);
   EXPECT_GT(right_up, 15);
@@ -230,18 +229,19 @@ class ClipMotionTest : public ::testing::Test {
 TEST_F(ClipMotionTest, FacesForwardOnTheFloorWithTheTravelTakenOut) {
   const ClipMotion m(clip(), man_body(), {});
   const KinectJoints first = m.at(0);
-  EXPECT_GT(at(first, Joint::HipLeft).x(), at(first, Joint::HipRight).x() + 100);
+  EXPECT_GT(joint_at(first, Joint::HipLeft).x(), joint_at(first, Joint::HipRight).x() + 100);
   double far = 0;
   for (double t = 0; t < clip()->duration(); t += 0.5) {
-    const Vec3 hip = at(m.at(t), Joint::HipCenter);
+    const Vec3 hip = joint_at(m.at(t), Joint::HipCenter);
     far = std::max(far, std::hypot(hip.x(), hip.z()));
   }
   // 01_01 jumps forward over metres; what is left is the sway within a second.
   EXPECT_LT(far, 700);
-  const double lowest = std::min(at(first, Joint::AnkleLeft).y(), at(first, Joint::AnkleRight).y());
+  const double lowest =
+      std::min(joint_at(first, Joint::AnkleLeft).y(), joint_at(first, Joint::AnkleRight).y());
   EXPECT_NEAR(lowest,
-              std::min(at(man_body().rest, Joint::AnkleLeft).y(),
-                       at(man_body().rest, Joint::AnkleRight).y()),
+              std::min(joint_at(man_body().rest, Joint::AnkleLeft).y(),
+                       joint_at(man_body().rest, Joint::AnkleRight).y()),
               60);
 }
 

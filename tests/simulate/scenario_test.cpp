@@ -29,10 +29,6 @@ ScenarioOptions options(std::uint64_t seed = 1) {
   return o;
 }
 
-Vec3 joint(const PersonTruth& p, Joint j) {
-  return p.joints.row(index(j)).transpose();
-}
-
 // The truth of person `person` at scene time `seconds`, or null when absent.
 class Recording {
  public:
@@ -53,7 +49,8 @@ class Recording {
 
 // Facing the sensor: the visitor's left shoulder on the sensor's right (-x).
 bool faces_sensor(const PersonTruth& p) {
-  return joint(p, Joint::ShoulderLeft).x() < joint(p, Joint::ShoulderRight).x() - 150;
+  return joint_at(p.joints, Joint::ShoulderLeft).x() <
+         joint_at(p.joints, Joint::ShoulderRight).x() - 150;
 }
 int visible_count(const PersonTruth& p) {
   return static_cast<int>(std::count(p.visible.begin(), p.visible.end(), true));
@@ -83,8 +80,8 @@ TEST(Scenarios, WalkInStaysAndLeaves) {
   ASSERT_NE(p, nullptr);
   EXPECT_TRUE(p->in_view);
   EXPECT_TRUE(faces_sensor(*p));
-  EXPECT_NEAR(joint(*p, Joint::HipCenter).x(), 0, 150);
-  EXPECT_NEAR(joint(*p, Joint::HipCenter).z(), 2800, 200);
+  EXPECT_NEAR(joint_at(p->joints, Joint::HipCenter).x(), 0, 150);
+  EXPECT_NEAR(joint_at(p->joints, Joint::HipCenter).z(), 2800, 200);
   p = run.at(11.8);
   ASSERT_NE(p, nullptr);
   EXPECT_FALSE(p->in_view);  // walked out by the other side
@@ -110,11 +107,11 @@ TEST(Scenarios, PassFrontHidesTheVisitorAndPassBehindIsHidden) {
       if (!passer) continue;
       const PersonTruth* visitor = run.at(t, 0);
       ASSERT_NE(visitor, nullptr);
-      const double zp = joint(*passer, Joint::HipCenter).z(),
-                   zv = joint(*visitor, Joint::HipCenter).z();
+      const double zp = joint_at(passer->joints, Joint::HipCenter).z(),
+                   zv = joint_at(visitor->joints, Joint::HipCenter).z();
       EXPECT_EQ(zp < zv, front) << t;
       const PersonTruth& behind = front ? *visitor : *passer;
-      if (std::abs(joint(*passer, Joint::HipCenter).x()) < 200)
+      if (std::abs(joint_at(passer->joints, Joint::HipCenter).x()) < 200)
         hidden_frames += visible_count(behind) < 14;
     }
     EXPECT_GE(hidden_frames, 1) << (front ? "pass-front" : "pass-behind");
@@ -127,8 +124,9 @@ TEST(Scenarios, SomeoneCloserStandsNearerOffToOneSide) {
   const PersonTruth* other = run.at(6.0, 1);
   ASSERT_NE(other, nullptr);
   const PersonTruth* visitor = run.at(6.0, 0);
-  EXPECT_LT(joint(*other, Joint::HipCenter).z(), joint(*visitor, Joint::HipCenter).z() - 800);
-  EXPECT_NEAR(std::abs(joint(*other, Joint::HipCenter).x()), 550, 150);
+  EXPECT_LT(joint_at(other->joints, Joint::HipCenter).z(),
+            joint_at(visitor->joints, Joint::HipCenter).z() - 800);
+  EXPECT_NEAR(std::abs(joint_at(other->joints, Joint::HipCenter).x()), 550, 150);
   EXPECT_TRUE(faces_sensor(*other));
 }
 
@@ -136,10 +134,12 @@ TEST(Scenarios, TurnGoesSidewaysAndBack) {
   Recording run("turn");
   EXPECT_TRUE(faces_sensor(*run.at(1.0)));
   const PersonTruth* side = run.at(3.5);  // turned 90 degrees to the left: the left shoulder far
-  EXPECT_GT(joint(*side, Joint::ShoulderLeft).z(), joint(*side, Joint::ShoulderRight).z() + 200);
+  EXPECT_GT(joint_at(side->joints, Joint::ShoulderLeft).z(),
+            joint_at(side->joints, Joint::ShoulderRight).z() + 200);
   EXPECT_TRUE(faces_sensor(*run.at(6.0)));
   const PersonTruth* other = run.at(9.0);  // to the right
-  EXPECT_LT(joint(*other, Joint::ShoulderLeft).z(), joint(*other, Joint::ShoulderRight).z() - 200);
+  EXPECT_LT(joint_at(other->joints, Joint::ShoulderLeft).z(),
+            joint_at(other->joints, Joint::ShoulderRight).z() - 200);
   EXPECT_TRUE(faces_sensor(*run.at(12.5)));
 }
 
@@ -149,21 +149,22 @@ TEST(Scenarios, ChildTooCloseAndFar) {
     // The head joint of a 1.2 m child stands about 1.1 m above the floor (the camera is 1 m high)
     // when not crouching.
     double head = -1e9;
-    for (double t = 0; t < 10; t += 0.5) head = std::max(head, joint(*run.at(t), Joint::Head).y());
+    for (double t = 0; t < 10; t += 0.5)
+      head = std::max(head, joint_at(run.at(t)->joints, Joint::Head).y());
     EXPECT_NEAR(head, 1120 - 1000, 80);
   }
   {
     Recording run("too-close");
-    EXPECT_NEAR(joint(*run.at(1.0), Joint::HipCenter).z(), 2600, 150);
+    EXPECT_NEAR(joint_at(run.at(1.0)->joints, Joint::HipCenter).z(), 2600, 150);
     const PersonTruth* p = run.at(6.0);
-    EXPECT_NEAR(joint(*p, Joint::HipCenter).z(), 800, 120);
+    EXPECT_NEAR(joint_at(p->joints, Joint::HipCenter).z(), 800, 120);
     EXPECT_FALSE(p->in_view);
     EXPECT_FALSE(p->visible[index(Joint::AnkleLeft)]);
-    EXPECT_NEAR(joint(*run.at(11.5), Joint::HipCenter).z(), 2600, 150);  // stepped back
+    EXPECT_NEAR(joint_at(run.at(11.5)->joints, Joint::HipCenter).z(), 2600, 150);  // stepped back
   }
   {
     Recording run("far");
-    EXPECT_NEAR(joint(*run.at(2.0), Joint::HipCenter).z(), 4000, 200);
+    EXPECT_NEAR(joint_at(run.at(2.0)->joints, Joint::HipCenter).z(), 4000, 200);
   }
 }
 

@@ -52,10 +52,6 @@ const PersonTruth* find(const SimulatedFrame& f, int person) {
   return nullptr;
 }
 
-Vec3 joint(const PersonTruth& p, Joint j) {
-  return p.joints.row(index(j)).transpose();
-}
-
 std::size_t pixel_of(const KinectSimulator& sim, const Vec3& p) {
   const Eigen::Vector2d uv = capture::project(sim.intrinsics(), p);
   return static_cast<std::size_t>(std::lround(uv.y()) * kDepthWidth + std::lround(uv.x()));
@@ -122,7 +118,7 @@ TEST(Scene, PeopleHideEachOtherInTheCameraAndTheProjector) {
   // The far one's spine is behind the near one (seen from the side at 1.3 m, 5 cm off centre).
   EXPECT_FALSE(far.visible[index(Joint::Spine)]);
   EXPECT_TRUE(near.visible[index(Joint::Spine)]);
-  EXPECT_EQ(labels.person[pixel_of(sim, joint(far, Joint::Spine))], 1);
+  EXPECT_EQ(labels.person[pixel_of(sim, joint_at(far.joints, Joint::Spine))], 1);
   // Its hands, hanging beside its hips, are beside the near one's body and seen.
   EXPECT_TRUE(far.visible[index(Joint::HandLeft)] || far.visible[index(Joint::HandRight)]);
   // Depth of near-person pixels is the near person's: about 1.2 .. 1.5 m.

@@ -84,13 +84,6 @@ struct Scene {
   }
 };
 
-test::Room room_with_wall(double wall_mm = 4200) {
-  test::Room room;
-  room.add_floor();
-  room.add_wall(wall_mm);
-  return room;
-}
-
 // A person leaning back on the wall at z = wall: shoulders against it, feet 300 mm out.
 test::WorldJoints leaning_joints(double x, double wall, double stature) {
   test::WorldJoints J = test::standing_joints(x, wall - 0.09 * stature, stature);
@@ -103,7 +96,7 @@ test::WorldJoints leaning_joints(double x, double wall, double stature) {
 
 TEST(Background, LearnsAnEmptyRoomAndFindsNobody) {
   Scene scene;
-  const test::Room room = room_with_wall();
+  const test::Room room = test::room_with_wall(4200);
   for (int k = 0; k < 10; ++k) scene.step(room);
   EXPECT_EQ(scene.segmentation.person_count, 0);
   EXPECT_GT(scene.background.learned, kGridCells * 9 / 10);
@@ -112,7 +105,7 @@ TEST(Background, LearnsAnEmptyRoomAndFindsNobody) {
 
 TEST(Background, KeepsTheRoomBehindAFollowedUserStandingStill) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   for (int k = 0; k < 10; ++k) scene.step(room);
   test::add_person(room, test::standing_joints(0, 2500, 1750), 1750);
   // Far longer than any settle time: the followed user never becomes part of the room.
@@ -126,7 +119,7 @@ TEST(Background, KeepsTheRoomBehindAFollowedUserStandingStill) {
 
 TEST(Background, APersonShapedThingThatNeverMovesBecomesRoom) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   test::add_person(room, test::standing_joints(800, 3300, 1750), 1750);  // a coat stand
   const capture::DepthFrame still = test::frame_of(scene.cam, room, 0);
   EXPECT_EQ(scene.step(still).person_count, 1);
@@ -138,7 +131,7 @@ TEST(Background, APersonShapedThingThatNeverMovesBecomesRoom) {
 
 TEST(Background, FollowsAChairThatMoves) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   const test::Box chair_a{{-900, 0, 2600}, {-450, 900, 3050}};
   const test::Box chair_b{{350, 0, 2200}, {800, 900, 2650}};
   room.boxes.push_back(chair_a);
@@ -170,7 +163,7 @@ TEST(Background, FollowsAChairThatMoves) {
 
 TEST(Segmentation, APersonStandingOnTheFloor) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   test::add_person(room, test::standing_joints(-300, 2600, 1750), 1750);
   const Segmentation& s = scene.step(room);
   ASSERT_EQ(s.person_count, 1);
@@ -184,7 +177,7 @@ TEST(Segmentation, APersonStandingOnTheFloor) {
 
 TEST(Segmentation, APersonLeaningOnAWallFromTheFirstFrame) {
   Scene scene;
-  test::Room room = room_with_wall(3400);
+  test::Room room = test::room_with_wall(3400);
   test::add_person(room, leaning_joints(200, 3400, 1750), 1750);
   const capture::DepthFrame still = test::frame_of(scene.cam, room, 0);
   const Segmentation& first = scene.step(still);
@@ -204,7 +197,7 @@ TEST(Segmentation, APersonLeaningOnAWallFromTheFirstFrame) {
 
 TEST(Segmentation, APersonLeaningOnAWallAlreadyKnown) {
   Scene scene;
-  test::Room room = room_with_wall(3400);
+  test::Room room = test::room_with_wall(3400);
   for (int k = 0; k < 10; ++k) scene.step(room);
   test::add_person(room, leaning_joints(-200, 3400, 1750), 1750);
   const Segmentation& s = scene.step(room);
@@ -215,7 +208,7 @@ TEST(Segmentation, APersonLeaningOnAWallAlreadyKnown) {
 
 TEST(Segmentation, AChildIsAPersonAndFurnitureIsNot) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   test::add_person(room, test::standing_joints(0, 2200, 1200), 1200);
   room.boxes.push_back({{-1300, 0, 2600}, {-850, 950, 3050}});   // a chair's height
   room.boxes.push_back({{800, 0, 2800}, {1300, 600, 3300}});     // a box...
@@ -227,7 +220,7 @@ TEST(Segmentation, AChildIsAPersonAndFurnitureIsNot) {
 
 TEST(Segmentation, AVisitorCutInTwoByAPasserByInFrontIsStillOnePerson) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   for (int k = 0; k < 10; ++k) scene.step(room);
   test::add_person(room, test::standing_joints(0, 3000, 1800, 60), 1800);  // arms out
   // Walking across, seen from the side: a body in profile.
@@ -249,7 +242,7 @@ TEST(Segmentation, AVisitorCutInTwoByAPasserByInFrontIsStillOnePerson) {
 
 TEST(Segmentation, TwoPeopleSideBySideAreTwo) {
   Scene scene;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4200);
   test::add_person(room, test::standing_joints(-450, 2600, 1750), 1750);
   test::add_person(room, test::standing_joints(450, 2600, 1650), 1650);
   const Segmentation& s = scene.step(room);

@@ -63,6 +63,14 @@ struct Room {
   void add_wall(double z_mm) { planes.push_back({Eigen::Vector3d::UnitZ(), z_mm}); }
 };
 
+// An empty room: the floor and a back wall at z = wall_mm.
+inline Room room_with_wall(double wall_mm) {
+  Room room;
+  room.add_floor();
+  room.add_wall(wall_mm);
+  return room;
+}
+
 // Ray-primitive intersections: the nearest t > 0 along origin + t dir, or infinity.
 inline double hit_plane(const Plane& p, const Eigen::Vector3d& o, const Eigen::Vector3d& d) {
   const double den = p.n.dot(d);

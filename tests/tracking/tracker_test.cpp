@@ -12,13 +12,6 @@
 namespace mimic::tracking {
 namespace {
 
-test::Room room_with_wall() {
-  test::Room room;
-  room.add_floor();
-  room.add_wall(4500);
-  return room;
-}
-
 test::Camera kiosk_camera() {
   test::Camera cam;
   cam.height_mm = 1000;
@@ -40,7 +33,7 @@ int labelled(const TrackResult& r, std::uint8_t label) {
 TEST(Tracker, AnEmptyRoomHasNobody) {
   Tracker tracker;
   const test::Camera cam = kiosk_camera();
-  const capture::DepthFrame f = test::frame_of(cam, room_with_wall(), 0);
+  const capture::DepthFrame f = test::frame_of(cam, test::room_with_wall(4500), 0);
   for (int k = 0; k < 20; ++k) {
     const TrackResult& r = tracker.track(f);
     EXPECT_FALSE(r.skeleton.tracked);
@@ -57,7 +50,7 @@ TEST(Tracker, AnEmptyRoomHasNobody) {
 TEST(Tracker, FollowsAPersonPresentFromTheFirstFrame) {
   Tracker tracker;
   const test::Camera cam = kiosk_camera();
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4500);
   const test::WorldJoints J = test::standing_joints(200, 2400, 1750, 35);
   test::add_person(room, J, 1750);
   const capture::DepthFrame f = test::frame_of(cam, room, 0);
@@ -130,7 +123,7 @@ TEST(Tracker, ARecordingWithoutGravity) {
   Tracker tracker;
   test::Camera cam = kiosk_camera();
   cam.tilt_deg = -12;
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4500);
   test::add_person(room, test::standing_joints(0, 2500, 1700), 1700);
   const capture::DepthFrame f = test::frame_of(cam, room, 0, false);
   ASSERT_TRUE(f.gravity.isZero());
@@ -145,7 +138,7 @@ TEST(Tracker, ARecordingWithoutGravity) {
 TEST(Tracker, ResetForgetsTheUserAndGivesANewId) {
   Tracker tracker;
   const test::Camera cam = kiosk_camera();
-  test::Room room = room_with_wall();
+  test::Room room = test::room_with_wall(4500);
   test::add_person(room, test::standing_joints(0, 2500, 1700), 1700);
   const capture::DepthFrame f = test::frame_of(cam, room, 0);
   for (int k = 0; k < 5; ++k) tracker.track(f);
