@@ -123,25 +123,85 @@ inline double hit_capsule(const Capsule& s, const Eigen::Vector3d& o, const Eige
   return best;
 }
 
+// What render_room reuses from one frame to the next: the pixels' rays for a camera, and the
+// static room's (planes and boxes) nearest hits along them. Scenes change their people every frame
+// but rarely their camera or walls, and casting every pixel against the walls was most of a
+// scenario test's time (many seconds per test under ASan and qemu-user).
+struct RayCache {
+  bool valid = false;
+  double height_mm = 0, tilt_deg = 0, roll_deg = 0;
+  capture::Intrinsics K;
+  std::vector<Eigen::Vector3d> ray;  // kDepthPixels unit directions, world
+  std::vector<double> along;         // ray . the optical axis: t to depth
+  std::vector<Plane> planes;
+  std::vector<Box> boxes;
+  std::vector<double> background;            // nearest t of the planes and boxes, kDepthPixels
+  std::vector<std::uint16_t> background_mm;  // their depth (render_room's mm)
+  bool same_camera(const Camera& c) const {
+    return valid && c.height_mm == height_mm && c.tilt_deg == tilt_deg && c.roll_deg == roll_deg &&
+           c.K.fx == K.fx && c.K.fy == K.fy && c.K.cx == K.cx && c.K.cy == K.cy;
+  }
+};
+
+inline bool same_planes(const std::vector<Plane>& a, const std::vector<Plane>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](auto& p, auto& q) {
+           return p.n == q.n && p.d == q.d;
+         });
+}
+inline bool same_boxes(const std::vector<Box>& a, const std::vector<Box>& b) {
+  return a.size() == b.size() && std::equal(a.begin(), a.end(), b.begin(), [](auto& p, auto& q) {
+           return p.lo == q.lo && p.hi == q.hi;
+         });
+}
+
+// The depth in mm of a hit at t along a ray (along: the ray . the optical axis): 0 beyond 8 m, too
+// near, or where nothing is hit.
+inline std::uint16_t depth_mm(double t, double along) {
+  if (!std::isfinite(t)) return 0;
+  const double z = t * along;
+  return z > capture::kMinRangeMm && z < 8000 ? static_cast<std::uint16_t>(std::lround(z)) : 0;
+}
+
 // Depth in mm along the optical axis (0 beyond 8 m or where nothing is hit), kDepthPixels.
-// Planes and boxes are cast at every pixel; each capsule only over the pixels of its projected
-// bounding box (people are many capsules).
+// Planes and boxes are cast at every pixel (once per camera and static room: see RayCache); each
+// capsule only over the pixels of its projected bounding box (people are many capsules).
 inline void render_room(const Camera& cam, const Room& room, std::vector<std::uint16_t>& mm) {
-  mm.assign(capture::kDepthPixels, 0);
+  thread_local RayCache cache;
+  const auto pixel = [](int u, int v) {
+    return static_cast<std::size_t>(v * capture::kDepthWidth + u);
+  };
   const Eigen::Matrix3d c2w = cam.world_to_camera().transpose();
   const Eigen::Vector3d o = cam.position();
-  const auto ray = [&](int u, int v) {
-    return Eigen::Vector3d((c2w * capture::back_project(cam.K, u, v, 1.0)).normalized());
-  };
-  std::vector<double> t(static_cast<std::size_t>(capture::kDepthPixels),
-                        std::numeric_limits<double>::infinity());
-  for (int v = 0; v < capture::kDepthHeight; ++v)
-    for (int u = 0; u < capture::kDepthWidth; ++u) {
-      const Eigen::Vector3d d = ray(u, v);
-      double& best = t[static_cast<std::size_t>(v * capture::kDepthWidth + u)];
-      for (const Plane& p : room.planes) best = std::min(best, hit_plane(p, o, d));
-      for (const Box& b : room.boxes) best = std::min(best, hit_box(b, o, d));
+  if (!cache.same_camera(cam)) {
+    cache = RayCache{};
+    cache.height_mm = cam.height_mm, cache.tilt_deg = cam.tilt_deg, cache.roll_deg = cam.roll_deg;
+    cache.K = cam.K;
+    cache.ray.resize(static_cast<std::size_t>(capture::kDepthPixels));
+    cache.along.resize(cache.ray.size());
+    for (int v = 0; v < capture::kDepthHeight; ++v)
+      for (int u = 0; u < capture::kDepthWidth; ++u) {
+        const Eigen::Vector3d d = (c2w * capture::back_project(cam.K, u, v, 1.0)).normalized();
+        cache.ray[pixel(u, v)] = d;
+        cache.along[pixel(u, v)] = d.dot(c2w.col(2));
+      }
+    cache.valid = true;
+  }
+  if (cache.background.empty() || !same_planes(cache.planes, room.planes) ||
+      !same_boxes(cache.boxes, room.boxes)) {
+    cache.planes = room.planes;
+    cache.boxes = room.boxes;
+    cache.background.assign(cache.ray.size(), std::numeric_limits<double>::infinity());
+    cache.background_mm.assign(cache.ray.size(), 0);
+    for (std::size_t i = 0; i < cache.ray.size(); ++i) {
+      double& best = cache.background[i];
+      for (const Plane& p : room.planes) best = std::min(best, hit_plane(p, o, cache.ray[i]));
+      for (const Box& b : room.boxes) best = std::min(best, hit_box(b, o, cache.ray[i]));
+      cache.background_mm[i] = depth_mm(best, cache.along[i]);
     }
+  }
+  // Start from the static room's depth; recompute only the pixels a capsule came nearer in.
+  std::vector<double> t = cache.background;
+  std::vector<std::size_t> nearer;
   for (const Capsule& c : room.capsules) {
     // The capsule's pixel box: its end spheres' projections, widened by the radius.
     int u0 = capture::kDepthWidth, v0 = capture::kDepthHeight, u1 = -1, v1 = -1;
@@ -164,19 +224,13 @@ inline void render_room(const Camera& cam, const Room& room, std::vector<std::ui
     u1 = std::min(u1, capture::kDepthWidth - 1), v1 = std::min(v1, capture::kDepthHeight - 1);
     for (int v = v0; v <= v1; ++v)
       for (int u = u0; u <= u1; ++u) {
-        double& best = t[static_cast<std::size_t>(v * capture::kDepthWidth + u)];
-        best = std::min(best, hit_capsule(c, o, ray(u, v)));
+        const std::size_t i = pixel(u, v);
+        const double hit = hit_capsule(c, o, cache.ray[i]);
+        if (hit < t[i]) t[i] = hit, nearer.push_back(i);
       }
   }
-  for (int v = 0; v < capture::kDepthHeight; ++v)
-    for (int u = 0; u < capture::kDepthWidth; ++u) {
-      const double tt = t[static_cast<std::size_t>(v * capture::kDepthWidth + u)];
-      if (!std::isfinite(tt)) continue;
-      const double z = tt * ray(u, v).dot(c2w.col(2));  // along the optical axis
-      if (z > capture::kMinRangeMm && z < 8000)
-        mm[static_cast<std::size_t>(v * capture::kDepthWidth + u)] =
-            static_cast<std::uint16_t>(std::lround(z));
-    }
+  mm = cache.background_mm;
+  for (const std::size_t i : nearer) mm[i] = depth_mm(t[i], cache.along[i]);
 }
 
 // A standing person of `stature` (mm) with the hip centre above (x, z) on the floor, facing the
@@ -245,9 +299,15 @@ inline capture::DepthFrame frame_of(const Camera& cam, const Room& room, std::ui
                                     bool with_gravity = true) {
   capture::DepthFrame f;
   render_room(cam, room, f.mm);
+  // mm -> raw disparity for every depth render_room can give (0 .. 8 m), made once.
+  static const std::vector<std::uint16_t> raw_of = [] {
+    std::vector<std::uint16_t> table(8001, capture::kNoReading);
+    for (std::size_t z = 1; z < table.size(); ++z)
+      table[z] = capture::mm_to_disparity(static_cast<double>(z));
+    return table;
+  }();
   f.raw.resize(f.mm.size());
-  for (std::size_t i = 0; i < f.mm.size(); ++i)
-    f.raw[i] = f.mm[i] ? capture::mm_to_disparity(f.mm[i]) : capture::kNoReading;
+  for (std::size_t i = 0; i < f.mm.size(); ++i) f.raw[i] = raw_of[f.mm[i]];
   f.sequence = sequence;
   f.timestamp_us = sequence * 33333;
   if (with_gravity) f.gravity = cam.gravity();
