@@ -9,7 +9,9 @@ endif()
 add_executable(test_kinect kinect_fakenect_test.cpp)
 target_link_libraries(test_kinect PRIVATE mimic_kinect mimic_capture mimic_simulate mimic_geometry GTest::gtest
   GTest::gtest_main GTest::gmock mimic_warnings)
-# The simulated dumps need man.off; `mimic record` runs as the installer would run it.
+# The simulated dumps need man.off (fetched: sample_meshes); `mimic record` runs as the installer
+# would run it.
+add_dependencies(test_kinect sample_meshes)
 if(MIMIC_HOST_TOOLS)
   add_dependencies(test_kinect mimic)
 endif()

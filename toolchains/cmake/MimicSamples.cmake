@@ -36,3 +36,6 @@ if(MIMIC_HOST_TOOLS)
   endforeach()
 endif()
 add_custom_target(samples ALL DEPENDS ${samples_outputs})
+# The fetched meshes alone (no tool runs): what a test needs that only reads them, in builds whose
+# own tool should not make the rest (the tsan preset's mimic is built with ThreadSanitizer).
+add_custom_target(sample_meshes DEPENDS ${MIMIC_SAMPLES_OUT}/meshes/.fetched)
