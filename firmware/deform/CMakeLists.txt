@@ -10,6 +10,9 @@ mimic_add_library(mimic_deform_runtime
   DEPS mimic_geometry mimic_core Eigen3::Eigen PkgConfig::XXHASH fmt::fmt Threads::Threads)
 # X = W R runs every frame over every vertex: let the compiler vectorize it fully.
 set_source_files_properties(blend.cpp PROPERTIES COMPILE_OPTIONS "$<$<NOT:$<CONFIG:Debug>>:-O3>")
+# The cache's private state holds members of file-local types, which GCC's -Wsubobject-linkage
+# rejects inside a unity build's combined file: the loader is compiled on its own.
+set_source_files_properties(cache.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 mimic_add_library(mimic_deform_bake
   SOURCES bake.cpp cache_writer.cpp eigenfields.cpp split_ldlt.cpp isolines.cpp reduced_space.cpp

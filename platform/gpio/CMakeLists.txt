@@ -2,6 +2,8 @@
 mimic_add_library(mimic_gpio
   SOURCES gpio_lines.cpp
   DEPS mimic_core PkgConfig::GPIOD fmt::fmt)
+# Its private state holds members of file-local types (-Wsubobject-linkage in a unity build).
+set_source_files_properties(gpio_lines.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # The stand-in: a libgpiod.so.2 of its own (same SONAME, the v1 functions the adapter calls) that
 # replays a scripted chip (standin/gpiod_standin.cpp documents the script). Put its folder first
