@@ -349,9 +349,10 @@ int run_daemon(const DaemonOptions& options) {
   initial.overlay_rgb.reserve(static_cast<std::size_t>(capture::kDepthPixels) * 3);
   LatestSlot<FramePacket> packets(initial);
   Samples latency, render_ms;
+  StageSamples stages;
   const Stall stall = stall_from_environment();
   stage.options.stall_after = stall.frame;
-  RenderLoop render(appliance.display, packets, latency, render_ms, stall.render);
+  RenderLoop render(appliance.display, packets, latency, render_ms, stages, stall.render);
   Pipeline pipeline(std::move(stage), source, packets);
   render.start();
   pipeline.start();
@@ -371,6 +372,10 @@ int run_daemon(const DaemonOptions& options) {
   std::string last_status;
   std::optional<std::future<ReloadResult>> reload;
   int status = 0;
+  // The figures of the running kiosk, from READY on (start-up's preparation apart).
+  Clock::time_point running_since{};
+  CpuTimes cpu_at_ready;
+  std::uint64_t running_rss = 0;
 
   while (true) {
     // Wait for input: the buttons' edges, or the signals.
@@ -468,7 +473,11 @@ int run_daemon(const DaemonOptions& options) {
       if (!ready) {
         notify.ready(line);
         ready = true;
-        if (!running) last_ping = now;  // the first ping half a period after READY
+        if (!running) {
+          last_ping = now;  // the first ping half a period after READY
+          running_since = now;
+          cpu_at_ready = process_cpu_times();
+        }
         running = true;
         log::info("ready: {}", line);
       } else if (line != last_status) {
@@ -476,6 +485,7 @@ int run_daemon(const DaemonOptions& options) {
       }
       last_status = line;
       last_status_time = now;
+      if (running) running_rss = process_memory().rss;  // steady state, for --stats
     }
 
     // The watchdog: pinged at half its period, and only while both threads move.
@@ -506,6 +516,8 @@ int run_daemon(const DaemonOptions& options) {
 
   notify.stopping();
   const auto stopping = Clock::now();
+  // Before the threads end: llvmpipe's threads' times are only there while they live.
+  const CpuTimes cpu_at_stop = process_cpu_times();
   pipeline.stop();
   render.stop();
   if (reload) reload->wait();
@@ -521,16 +533,25 @@ int run_daemon(const DaemonOptions& options) {
       100 * (cpu.llvmpipe - cpu_at_start.llvmpipe) / wall, static_cast<double>(mem.peak) / 1e6,
       std::chrono::duration<double, std::milli>(Clock::now() - stopping).count());
   if (!options.stats.empty()) {
+    const double run =
+        running ? std::chrono::duration<double>(stopping - running_since).count() : 0;
+    const CpuTimes run_cpu = running ? cpu_at_stop : cpu_at_ready;
     try {
       write_file_atomic(
           options.stats,
-          fmt::format("{{\"frames\": {}, \"wall_seconds\": {:.3f}, \"latency_ms\": {}, "
-                      "\"render_ms\": {}, \"cpu_seconds\": {:.3f}, \"llvmpipe_seconds\": {:.3f}, "
-                      "\"rss_bytes\": {}, \"peak_rss_bytes\": {}, \"dropped_packets\": {}, "
-                      "\"dropped_depth_frames\": {}}}\n",
-                      render.presented(), wall, json_samples(latency), json_samples(render_ms),
-                      cpu.total - cpu_at_start.total, cpu.llvmpipe - cpu_at_start.llvmpipe, mem.rss,
-                      mem.peak, packets.dropped(), source.dropped_frames()));
+          fmt::format(
+              "{{\"frames\": {}, \"wall_seconds\": {:.3f}, \"latency_ms\": {}, "
+              "\"render_ms\": {}, \"queue_ms\": {}, \"tracking_ms\": {}, \"solve_ms\": {}, "
+              "\"handoff_ms\": {}, \"prepare_ms\": {}, \"cpu_seconds\": {:.3f}, "
+              "\"llvmpipe_seconds\": {:.3f}, \"run_seconds\": {:.3f}, \"run_cpu_seconds\": {:.3f}, "
+              "\"run_llvmpipe_seconds\": {:.3f}, \"rss_bytes\": {}, \"running_rss_bytes\": {}, "
+              "\"peak_rss_bytes\": {}, \"dropped_packets\": {}, \"dropped_depth_frames\": {}}}\n",
+              render.presented(), wall, json_samples(latency), json_samples(render_ms),
+              json_samples(stages.queue), json_samples(stages.tracking), json_samples(stages.solve),
+              json_samples(stages.handoff), json_samples(stages.prepare),
+              cpu.total - cpu_at_start.total, cpu.llvmpipe - cpu_at_start.llvmpipe, run,
+              run_cpu.total - cpu_at_ready.total, run_cpu.llvmpipe - cpu_at_ready.llvmpipe, mem.rss,
+              running_rss, mem.peak, packets.dropped(), source.dropped_frames()));
     } catch (const Error& e) {
       log::warn("stats: {}", e.what());
     }

@@ -36,6 +36,10 @@ struct FramePacket {
   // new depth frame: nobody to follow, no Kinect).
   bool from_depth = false;
   std::chrono::steady_clock::time_point arrival{};
+  // The frame thread's stages for that depth frame, so the render thread can tell where a
+  // frame's latency went: taken from the Kinect adapter's queue, fitted (tracking), and
+  // published after filter, retarget and solve (motion + deform).
+  std::chrono::steady_clock::time_point picked{}, tracked{}, published{};
   std::uint64_t sequence = 0;  // the depth frame's
   int character_index = 0, preset_index = 0;
 };

@@ -184,9 +184,12 @@ void Pipeline::publish(std::span<const float> transforms, bool from_depth,
   }
   p.from_depth = from_depth;
   p.arrival = frame ? frame->arrival : Clock::time_point{};
+  p.picked = picked_;
+  p.tracked = tracked_;
   p.sequence = frame ? frame->sequence : 0;
   p.character_index = s.character;
   p.preset_index = s.preset;
+  p.published = Clock::now();
   out_.publish();
 }
 
@@ -207,6 +210,7 @@ void Pipeline::run() {
     apply_pending();
     capture::SourceEvent ev = source_.next(period);
     const Clock::time_point now = Clock::now();
+    picked_ = tracked_ = now;
     const double time = std::chrono::duration<double>(now - start).count();
     const double dt = std::chrono::duration<double>(now - last_step).count();
     const capture::DepthFrame* frame = nullptr;
@@ -218,6 +222,7 @@ void Pipeline::run() {
         frame = &ev.frame;
         const tracking::TrackResult& r = stage_.tracker->track(ev.frame);
         skeleton = &r.skeleton;
+        tracked_ = Clock::now();
         if (r.skeleton.tracked) last_user_ = now;
         if (installer_view_) {
           tracking::draw_overlay(ev.frame, r, nullptr, overlay_, kOverlayScale);

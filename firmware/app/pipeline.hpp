@@ -104,6 +104,8 @@ class Pipeline {
   bool kinect_present_ = false;
   bool user_present_ = false;
   std::chrono::steady_clock::time_point last_user_{};
+  // The current depth frame's stages (FramePacket::picked, tracked).
+  std::chrono::steady_clock::time_point picked_{}, tracked_{};
   KioskMode mode_ = KioskMode::attract;
   bool installer_view_ = false;
   tracking::OverlayImage overlay_;

@@ -23,11 +23,12 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 }  // namespace
 
 RenderLoop::RenderLoop(const config::Display& display, LatestSlot<FramePacket>& packets,
-                       Samples& latency, Samples& render, double stall_after)
+                       Samples& latency, Samples& render, StageSamples& stages, double stall_after)
     : display_(display),
       packets_(packets),
       latency_(latency),
       render_(render),
+      stages_(stages),
       stall_after_(stall_after) {
   hint_ = text_image("STEP IN FRONT OF ME\nAND MOVE", std::max(2, display_.height / 180));
 }
@@ -128,6 +129,7 @@ void RenderLoop::run() {
       }
     }
     if (!packets_.take(std::chrono::milliseconds(100))) continue;
+    const auto taken = Clock::now();
     FramePacket& p = packets_.front();
     try {
       if (p.character_key != drawn_key) {
@@ -167,7 +169,14 @@ void RenderLoop::run() {
       const auto submit = Clock::now();
       const bool shown = renderer->render(p.transforms);
       const auto done = Clock::now();
-      if (p.from_depth) latency_.add(ms_between(p.arrival, submit));
+      if (p.from_depth) {
+        latency_.add(ms_between(p.arrival, submit));
+        stages_.queue.add(ms_between(p.arrival, p.picked));
+        stages_.tracking.add(ms_between(p.picked, p.tracked));
+        stages_.solve.add(ms_between(p.tracked, p.published));
+        stages_.handoff.add(ms_between(p.published, taken));
+        stages_.prepare.add(ms_between(taken, submit));
+      }
       render_.add(ms_between(submit, done));
       if (!shown) {
         if (display_present_.exchange(false)) log::warn("display: no monitor connected; waiting");

@@ -30,8 +30,9 @@ class RenderLoop {
   // stall_after: fault injection for the watchdog's test (MIMIC_STALL=render:SECONDS): the
   // thread stops moving this long after its first frame was shown (when the daemon says READY
   // and the watchdog starts), however long the display took to open; < 0: never.
+  // stages: the same latency split by stage (run_stats.hpp).
   RenderLoop(const config::Display& display, LatestSlot<FramePacket>& packets, Samples& latency,
-             Samples& render, double stall_after = -1);
+             Samples& render, StageSamples& stages, double stall_after = -1);
   ~RenderLoop();
   RenderLoop(const RenderLoop&) = delete;
   RenderLoop& operator=(const RenderLoop&) = delete;
@@ -60,6 +61,7 @@ class RenderLoop {
   LatestSlot<FramePacket>& packets_;
   Samples& latency_;
   Samples& render_;
+  StageSamples& stages_;
   double stall_after_ = -1;
   Heartbeat heartbeat_;
   std::atomic<bool> stop_{false};

@@ -26,6 +26,15 @@ class Samples {
   std::size_t count_ = 0;
 };
 
+// Where a depth frame's latency goes, stage by stage (ms, frames that made a frame shown): in the
+// Kinect adapter's queue until the frame thread takes it (queue), the skeleton fit (tracking),
+// filter, retarget and the reduced solve up to the hand-off (solve), in the hand-off until the
+// render thread takes the packet (handoff), and the render thread's own work before it submits
+// (prepare: character switch, overlays). Their sum is the latency RenderLoop reports.
+struct StageSamples {
+  Samples queue, tracking, solve, handoff, prepare;
+};
+
 // CPU seconds of this process (getrusage), and of the threads Mesa's llvmpipe starts
 // ("llvmpipe-N", from /proc/self/task/*/stat; zero where /proc cannot be read).
 struct CpuTimes {

@@ -4,7 +4,10 @@
 // with the four sample characters of configs/mimic.toml prepared. Each benchmark runs mimicd for
 // a 10 s simulated recording under fakenect, offscreen at 1280x720, and reads the figures mimicd
 // writes at exit (--stats). Two scenes: a visitor (Boxing_Toes), and nobody in front (the same
-// room with the body 8 m away, beyond the Kinect's range).
+// room with the body 8 m away, beyond the Kinect's range). The latency comes split by stage
+// (the Kinect adapter's queue, tracking, filter + retarget + solve, the hand-off to the render
+// thread, the render thread before its submission); CPU and steady RSS count from READY on (the
+// start-up's preparation of four characters apart), the peak RSS from the start.
 //
 // Run from a Release build: build/release/tests/benchmarks/bench_daemon. The figures name this
 // machine's load: compare runs made together, not across days.
@@ -109,16 +112,23 @@ void run_daemon(benchmark::State& state, const std::string& scene, const std::st
     }
   }
   const std::string json = read(stats);
-  const double wall = number(json, "wall_seconds");
+  // CPU from READY to SIGTERM: the kiosk running, start-up's preparation of the characters apart.
+  const double run = number(json, "run_seconds");
   state.counters["frames"] = number(json, "frames");
   state.counters["latency_median_ms"] = nested(json, "latency_ms", "median");
   state.counters["latency_p95_ms"] = nested(json, "latency_ms", "p95");
-  state.counters["renderer_median_ms"] = nested(json, "render_ms", "median");
-  state.counters["cpu_pct_of_core"] = 100 * number(json, "cpu_seconds") / wall;
-  state.counters["llvmpipe_pct_of_core"] = 100 * number(json, "llvmpipe_seconds") / wall;
+  state.counters["raster_median_ms"] = nested(json, "render_ms", "median");
+  state.counters["raster_p95_ms"] = nested(json, "render_ms", "p95");
+  // Where the latency goes (medians): the Kinect adapter's queue, the skeleton fit, filter +
+  // retarget + solve, the hand-off to the render thread, the render thread before it submits.
+  for (const char* stage : {"queue", "tracking", "solve", "handoff", "prepare"})
+    state.counters[std::string(stage) + "_median_ms"] =
+        nested(json, std::string(stage) + "_ms", "median");
+  state.counters["cpu_pct_of_core"] = 100 * number(json, "run_cpu_seconds") / run;
+  state.counters["llvmpipe_pct_of_core"] = 100 * number(json, "run_llvmpipe_seconds") / run;
   state.counters["cpu_pct_without_llvmpipe"] =
-      100 * (number(json, "cpu_seconds") - number(json, "llvmpipe_seconds")) / wall;
-  state.counters["rss_MB"] = number(json, "rss_bytes") / 1e6;
+      100 * (number(json, "run_cpu_seconds") - number(json, "run_llvmpipe_seconds")) / run;
+  state.counters["steady_rss_MB"] = number(json, "running_rss_bytes") / 1e6;
   state.counters["peak_rss_MB"] = number(json, "peak_rss_bytes") / 1e6;
   state.counters["dropped_depth_frames"] = number(json, "dropped_depth_frames");
 }
