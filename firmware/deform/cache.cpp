@@ -270,6 +270,13 @@ void CharacterCache::bind_standard_sections() {
 const std::filesystem::path& CharacterCache::path() const {
   return state_->path;
 }
+void CharacterCache::release_resident() const {
+  // Nothing to lose: the mapping is read-only and private, never written, so a dropped page is
+  // the file's page again. A failure (EINVAL on an odd kernel) only leaves the pages resident.
+  if (state_->map.data)
+    ::madvise(const_cast<std::byte*>(state_->map.data), state_->map.size, MADV_DONTNEED);
+}
+
 const CacheInfo& CharacterCache::info() const {
   return state_->info;
 }

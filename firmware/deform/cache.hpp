@@ -90,6 +90,13 @@ class CharacterCache {
   const std::filesystem::path& path() const;
   const CacheInfo& info() const;
 
+  // Lets go of the mapping's resident pages (madvise MADV_DONTNEED on a read-only private file
+  // mapping): the process's resident set shrinks by what open() and the preparation touched,
+  // the spans stay valid, and the next read of a page faults it in again from the page cache
+  // (a minor fault; a disk read only if the kernel evicted it). For a program that keeps many
+  // caches mapped and uses one at a time (mimicd: every character at start, one shown).
+  void release_resident() const;
+
   int vertex_count() const;
   int face_count() const;
   int field_count() const;

@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 #include <xxhash.h>
 
+#include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
@@ -254,4 +256,39 @@ TEST(CacheWriter, RefusesBadSections) {
   EXPECT_THROW(w.add("a", std::span<const float>(x), 3, 2), mimic::Error);
   EXPECT_THROW(w.add(std::string(60, 'n'), std::span<const float>(x), 3, 2), mimic::Error);
   EXPECT_THROW(w.add("", std::span<const float>(x), 3, 2), mimic::Error);
+}
+
+namespace {
+// The resident kilobytes of this process's mappings of `file` (/proc/self/smaps), -1 when none.
+long resident_kb(const fs::path& file) {
+  std::ifstream in("/proc/self/smaps");
+  long kb = -1;
+  bool in_file = false;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find('-') < line.find(' ') && line.find(' ') != std::string::npos &&
+        std::isxdigit(static_cast<unsigned char>(line[0]))) {
+      in_file =
+          line.size() >= file.string().size() &&
+          line.compare(line.size() - file.string().size(), std::string::npos, file.string()) == 0;
+      continue;
+    }
+    if (in_file && line.starts_with("Rss:")) kb = std::max(kb, 0L) + std::stol(line.substr(4));
+  }
+  return kb;
+}
+}  // namespace
+
+TEST(Cache, ReleasedPagesLeaveTheResidentSetAndReadTheSame) {
+  const Fixture f;
+  const fs::path p = fs::canonical(f.write("torus.mimic", f.bytes));
+  const CharacterCache c = CharacterCache::open(p);
+  const long before = resident_kb(p);
+  ASSERT_GT(before, 0) << "the cache is not mapped, or /proc/self/smaps cannot be read";
+  std::vector<float> rest(c.rest().begin(), c.rest().end());
+  c.release_resident();
+  EXPECT_EQ(resident_kb(p), 0);
+  // Still mapped, and the same bytes come back (from the page cache) when read.
+  EXPECT_TRUE(std::equal(rest.begin(), rest.end(), c.rest().begin(), c.rest().end()));
+  EXPECT_GT(resident_kb(p), 0);
+  EXPECT_EQ(c.section_f64("solver.test", 2, 3)[5], 6.5);
 }
