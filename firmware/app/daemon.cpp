@@ -136,6 +136,9 @@ Stage prepare_stage(const config::Appliance& appliance, const fs::path& state_di
       config::Character character = ac.character;
       character.cache = choice.path;
       characters.push_back(scene::prepare_character(character, ac.presets, options));
+      // Its checks and preparation read the whole cache; the kiosk reads little of it a frame
+      // (the pipeline drops it again at every switch), so the start-up's peak stays low too.
+      characters.back().cache.release_resident();
       log::info("{}: ready with {} presets ({})", name, ac.presets.size(), choice.path.string());
     } catch (const Error& e) {
       log::error("skipping character {}: {}", name, e.what());

@@ -88,6 +88,12 @@ void Pipeline::update_names() {
 // What the render thread and the idle motion need of the current character.
 void Pipeline::character_changed() {
   const scene::CharacterScene& c = scene::current_character(*stage_.scene);
+  // A frame reads a few megabytes of the shown character's cache (its solver sections; the
+  // renderer reads the skin once, to upload it): every cache's mapped pages leave the resident
+  // set here, and what the new character reads comes back from the page cache as minor faults.
+  // Without it every character once shown stayed resident (docs/architecture.md, figures).
+  for (const scene::CharacterScene& other : stage_.scene->characters)
+    other.cache.release_resident();
   ++character_key_;
   key_now_ = character_key_;
   character_ = scene::render_character(c);
