@@ -78,6 +78,7 @@ std::string status_line(const StatusInputs& s) {
     what = "no Kinect";
   else
     what = s.mode == KioskMode::tracking ? "a visitor" : "nobody in front";
+  if (s.fps < 0) return fmt::format("{} / {}: {}, starting", s.character, s.preset, what);
   return fmt::format("{} / {}: {}, {:.1f} fps", s.character, s.preset, what, s.fps);
 }
 

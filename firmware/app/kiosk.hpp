@@ -39,13 +39,14 @@ LedPattern led_pattern(KioskMode mode, bool kinect_present);
 bool led_lit(LedPattern pattern, std::int64_t time_ns);
 
 // The STATUS= line systemd shows: "armadillo / mirror: a visitor, 29.8 fps" ("nobody in front",
-// "no Kinect", "switching", "no display").
+// "no Kinect", "switching", "no display"; "starting" in place of the rate before it is known).
 struct StatusInputs {
   std::string character, preset;
   KioskMode mode = KioskMode::attract;
   bool kinect_present = true;
   bool display_present = true;
-  double fps = 0;  // frames presented a second
+  // Frames presented a second; < 0 until a second of frames was measured (then "starting").
+  double fps = -1;
 };
 std::string status_line(const StatusInputs& s);
 

@@ -196,7 +196,9 @@ void RenderLoop::run() {
                    << std::flush;
         ++written_;
       }
-      ++fps_frames_;
+      // The rate counts from the first frame shown (the display's opening is no frame time).
+      if (presented == 1) fps_since_ = done;
+      if (presented > 1) ++fps_frames_;
       const double since = std::chrono::duration<double>(done - fps_since_).count();
       if (since >= 1.0) {
         std::lock_guard lock(mutex_);

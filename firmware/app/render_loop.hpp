@@ -46,7 +46,7 @@ class RenderLoop {
   // The character_key of the last frame presented (the kiosk is switching until it is the
   // pipeline's).
   std::uint64_t presented_key() const { return presented_key_.load(); }
-  // Frames presented a second, over the last second or so.
+  // Frames presented a second, over the last second or so; -1 before a second of them.
   double fps() const;
   // Why the thread gave up (an error no retry mends: no GLES 3, a shader that does not build);
   // empty while it runs.
@@ -72,7 +72,7 @@ class RenderLoop {
   std::string failure_;
   std::chrono::steady_clock::time_point fps_since_{};
   std::uint64_t fps_frames_ = 0;
-  double fps_ = 0;
+  double fps_ = -1;
   TextImage hint_;
   std::uint64_t written_ = 0;
   std::thread thread_;

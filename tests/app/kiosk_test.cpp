@@ -69,6 +69,8 @@ TEST(Kiosk, StatusLines) {
   s.display_present = false;
   s.fps = 0;
   EXPECT_EQ(status_line(s), "armadillo / mirror: no display, 0.0 fps");
+  s.fps = -1;  // no second of frames yet
+  EXPECT_EQ(status_line(s), "armadillo / mirror: no display, starting");
 }
 
 // Applies transform t (row-major 3x4) to p.
