@@ -3,12 +3,15 @@
 #include <dlfcn.h>
 #include <sys/time.h>
 
+#include <cstdlib>
 #include <cstring>
 
 #include <fmt/ranges.h>
 #include <libfreenect.h>
 
+#include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/capture/sensor_model.hpp"
+#include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "platform/kinect/usb_hotplug.hpp"
 
@@ -134,7 +137,37 @@ void KinectSource::post(SourceEvent ev) {
   ready_.notify_one();
 }
 
+// Under fakenect, what FAKENECT_PATH names is checked before libfreenect sees it: fakenect ends
+// the whole process (exit(1)) when the variable or the folder's INDEX.txt is missing, and crashes
+// on a truncated file. Empty when it can be played, or when the real libfreenect is loaded.
+std::string KinectSource::check_replay() const {
+  Dl_info info{};
+  if (!dladdr(reinterpret_cast<void*>(&freenect_init), &info) || !info.dli_fname ||
+      std::filesystem::path(info.dli_fname).parent_path().filename() != "fakenect")
+    return {};
+  const char* dir = std::getenv("FAKENECT_PATH");
+  if (!dir || !*dir)
+    return "fakenect's libfreenect is loaded but FAKENECT_PATH is not set (expected a dump "
+           "folder with an INDEX.txt)";
+  try {
+    capture::validate_dump(dir);
+  } catch (const Error& e) {
+    return fmt::format("FAKENECT_PATH={} cannot be replayed: {}", dir, e.what());
+  }
+  return {};
+}
+
 bool KinectSource::try_open(std::string& why) {
+  if (!replay_checked_) {  // once: a dump does not mend itself, and checking reads every file
+    replay_checked_ = true;
+    replay_refused_ = check_replay();
+    if (!replay_refused_.empty())
+      log::error("kinect: {}; running without depth frames (attract mode)", replay_refused_);
+  }
+  if (!replay_refused_.empty()) {
+    why = replay_refused_;
+    return false;
+  }
   auto d = std::make_unique<Device>();
   freenect_context* ctx = nullptr;
   if (freenect_init(&ctx, nullptr) < 0 || !ctx) {

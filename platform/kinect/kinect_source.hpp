@@ -61,6 +61,7 @@ class KinectSource final : public capture::DepthSource {
   void on_depth(const void* data, std::uint32_t timestamp);
   void on_video(const void* data);
   bool try_open(std::string& why);
+  std::string check_replay() const;
 
   KinectOptions options_;
   mutable std::mutex mutex_;
@@ -78,6 +79,9 @@ class KinectSource final : public capture::DepthSource {
 
   // Event-thread state.
   std::unique_ptr<Device> device_;
+  bool replay_checked_ = false;
+  std::string
+      replay_refused_;  // why fakenect's dump cannot be played; empty: it can (or no fakenect)
   bool lost_reported_ = false;
   bool streaming_ = false;  // a frame arrived since the last open
   std::chrono::steady_clock::time_point last_frame_;

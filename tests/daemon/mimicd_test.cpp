@@ -258,8 +258,8 @@ class MimicdTest : public ::testing::Test {
   }
 
   // The real libfreenect (no Kinect on this machine: "no Kinect attached") and the libgpiod
-  // stand-in. Not fakenect: pointed at a folder without INDEX.txt it calls exit(1) from the
-  // Kinect adapter's thread, which is fakenect's behaviour, not a missing Kinect.
+  // stand-in. (Under fakenect a folder it cannot play is refused by the Kinect adapter before
+  // fakenect sees it: ReplayWithoutIndexAttracts.)
   std::map<std::string, std::string> environment(const fs::path& socket) {
     return {{"MIMIC_SAMPLES", kSamples.string()},
             {"MIMIC_CACHE", (kSamples / "caches").string()},
@@ -458,6 +458,31 @@ TEST_F(MimicdTest, TheInstallerViewShowsTheDepthPictureUntilTheKinectGoes) {
   const Corner last = installer_corner(render::read_png(dir_ / "frames" / rows.back().file));
   EXPECT_LT(last.person, 0.001) << "the last depth picture is shown as if it were live";
   EXPECT_GT(last.dark, 0.5);
+}
+
+// fakenect itself calls exit(1) for a FAKENECT_PATH without INDEX.txt (and crashes on a truncated
+// file): the Kinect adapter checks the folder first, says why in the journal, and the kiosk runs
+// without depth frames. The first status line says "starting", not a rate of 0.0 fps.
+TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
+  const fs::path config = write_config();
+  const fs::path empty = dir_ / "not-a-dump";
+  fs::create_directories(empty);
+  write_file_atomic(empty / "d-1.0-0.pgm", "P5 640 480 65535\n");
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  replay(env, empty);
+  const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
+  ASSERT_GE(notify.wait_for("READY=1", 90s), 0) << read(d.log);
+  EXPECT_THAT(notify.all().front().second, HasSubstr(": no Kinect, starting"));
+  EXPECT_THAT(notify.all().front().second, Not(HasSubstr("0.0 fps")));
+  std::this_thread::sleep_for(2s);
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0) << read(d.log);
+  const std::string log = read(d.log);
+  EXPECT_THAT(log, HasSubstr("FAKENECT_PATH=" + empty.string() + " cannot be replayed"));
+  EXPECT_THAT(log, HasSubstr("INDEX.txt"));
+  EXPECT_THAT(log, HasSubstr("running without depth frames (attract mode)"));
+  EXPECT_THAT(log, Not(HasSubstr("No more lines")));  // fakenect never read it
 }
 
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
