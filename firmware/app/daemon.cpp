@@ -379,6 +379,7 @@ int run_daemon(const DaemonOptions& options) {
   Clock::time_point running_since{};
   CpuTimes cpu_at_ready;
   std::uint64_t running_rss = 0;
+  std::uint64_t published_at_ready = 0;
 
   while (true) {
     // Wait for input: the buttons' edges, or the signals.
@@ -480,6 +481,7 @@ int run_daemon(const DaemonOptions& options) {
           last_ping = now;  // the first ping half a period after READY
           running_since = now;
           cpu_at_ready = process_cpu_times();
+          published_at_ready = packets.published();
         }
         running = true;
         log::info("ready: {}", line);
@@ -548,13 +550,15 @@ int run_daemon(const DaemonOptions& options) {
               "\"handoff_ms\": {}, \"prepare_ms\": {}, \"cpu_seconds\": {:.3f}, "
               "\"llvmpipe_seconds\": {:.3f}, \"run_seconds\": {:.3f}, \"run_cpu_seconds\": {:.3f}, "
               "\"run_llvmpipe_seconds\": {:.3f}, \"rss_bytes\": {}, \"running_rss_bytes\": {}, "
-              "\"peak_rss_bytes\": {}, \"dropped_packets\": {}, \"dropped_depth_frames\": {}}}\n",
+              "\"peak_rss_bytes\": {}, \"run_published_packets\": {}, \"dropped_packets\": {}, "
+              "\"dropped_depth_frames\": {}}}\n",
               render.presented(), wall, json_samples(latency), json_samples(render_ms),
               json_samples(stages.queue), json_samples(stages.tracking), json_samples(stages.solve),
               json_samples(stages.handoff), json_samples(stages.prepare),
               cpu.total - cpu_at_start.total, cpu.llvmpipe - cpu_at_start.llvmpipe, run,
               run_cpu.total - cpu_at_ready.total, run_cpu.llvmpipe - cpu_at_ready.llvmpipe, mem.rss,
-              running_rss, mem.peak, packets.dropped(), source.dropped_frames()));
+              running_rss, mem.peak, packets.published() - published_at_ready, packets.dropped(),
+              source.dropped_frames()));
     } catch (const Error& e) {
       log::warn("stats: {}", e.what());
     }

@@ -149,7 +149,7 @@ void Pipeline::apply(config::ButtonAction action) {
                               : c.presets[static_cast<std::size_t>(s.preset)].preset.name);
 }
 
-void Pipeline::apply_pending() {
+bool Pipeline::apply_pending() {
   std::unique_ptr<Stage> stage;
   {
     std::lock_guard lock(mutex_);
@@ -163,8 +163,10 @@ void Pipeline::apply_pending() {
     update_names();
     log::info("configuration reloaded: {} characters", stage_.scene->characters.size());
   }
+  const bool any = stage || !actions_.empty();
   for (const auto a : actions_) apply(a);
   actions_.clear();
+  return any;
 }
 
 void Pipeline::publish(std::span<const float> transforms, bool from_depth,
@@ -201,6 +203,12 @@ void Pipeline::publish(std::span<const float> transforms, bool from_depth,
 
 void Pipeline::run() {
   const auto period = std::chrono::milliseconds(1000 / std::max(1, stage_.options.fps));
+  // Attract mode draws half as often (15 a second at 30): the idle sway turns at most 4.5
+  // degrees a second, a third of a degree a frame, and every frame not drawn is llvmpipe's (or
+  // the GPU's) work saved while nobody looks. Depth frames are still fitted as they come, so a
+  // visitor is followed from the frame that finds them; a button's action is drawn at once.
+  const auto attract_period = 2 * period;
+  const auto slack = std::chrono::milliseconds(5);  // depth frames come at 33.3 ms, not 33
   const Clock::time_point start = Clock::now();
   Clock::time_point last_step = start;
   actions_.reserve(16);
@@ -213,7 +221,7 @@ void Pipeline::run() {
       break;
     }
     heartbeat_.beat();
-    apply_pending();
+    const bool acted = apply_pending();
     capture::SourceEvent ev = source_.next(period);
     const Clock::time_point now = Clock::now();
     picked_ = tracked_ = now;
@@ -264,8 +272,10 @@ void Pipeline::run() {
       log::info("{}", present ? "a visitor in front" : "nobody in front");
     }
     mode_ = user_present_ ? KioskMode::tracking : KioskMode::attract;
-    // Without a depth frame, step only on the self-clock.
-    if (frame || now - last_step >= period) {
+    // Without a depth frame, step only on the self-clock; in attract mode only at its rate.
+    const bool due = mode_ == KioskMode::attract ? now - last_step >= attract_period - slack
+                                                 : frame || now - last_step >= period;
+    if (due || acted) {
       const std::span<const float> transforms = scene::step(*stage_.scene, *skeleton, time);
       publish(transforms, frame != nullptr, frame, time, dt);
       last_step = now;

@@ -3,8 +3,9 @@
 // -> reduced solve (deform), all through the one scene set-up (firmware/scene), then the packet
 // for the render thread. Depth frames come from the Kinect adapter's own event thread through
 // its one-frame queue (the newest wins); with no depth frame (nobody in front, no Kinect) it
-// clocks itself at the display rate so the character eases back to rest and idles. Button
-// actions and reloads reach it between frames. Allocation-free per frame once warm.
+// clocks itself at the display rate so the character eases back to rest and idles (attract
+// mode: at half the display rate). Button actions and reloads reach it between frames.
+// Allocation-free per frame once warm.
 #include <atomic>
 #include <chrono>
 #include <memory>
@@ -70,7 +71,7 @@ class Pipeline {
 
  private:
   void run();
-  void apply_pending();
+  bool apply_pending();  // true when an action or a new stage was applied
   void apply(config::ButtonAction action);
   void character_changed();
   void show_no_depth();

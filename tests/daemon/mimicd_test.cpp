@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -412,6 +413,14 @@ TEST_F(MimicdTest, FollowsSwitchesReloadsAndStops) {
   EXPECT_THAT(stats, HasSubstr("\"latency_ms\": {\"count\": "));
 }
 
+// A top-level number of mimicd's --stats JSON ("key": 12.5); NaN when it is not there.
+double json_number(const std::string& json, const std::string& key) {
+  const std::string head = "\"" + key + "\": ";
+  const std::size_t at = json.find(head);
+  if (at == std::string::npos) return std::nan("");
+  return std::strtod(json.c_str() + at + head.size(), nullptr);
+}
+
 // The installer view's corner (320x240 frames: 30 % of the width, 16 pixels in, top right),
 // as fractions of its pixels: the depth picture's tinted person (blue), and dark grey.
 struct Corner {
@@ -471,11 +480,12 @@ TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
   Messages notify(dir_ / "notify");
   auto env = environment(notify.path());
   replay(env, empty);
-  const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
+  const Daemon d = start({"--config", config.string(), "--stats", (dir_ / "stats.json").string()},
+                         env, dir_ / "mimicd.log");
   ASSERT_GE(notify.wait_for("READY=1", 90s), 0) << read(d.log);
   EXPECT_THAT(notify.all().front().second, HasSubstr(": no Kinect, starting"));
   EXPECT_THAT(notify.all().front().second, Not(HasSubstr("0.0 fps")));
-  std::this_thread::sleep_for(2s);
+  std::this_thread::sleep_for(4s);
   ::kill(d.pid, SIGTERM);
   EXPECT_EQ(wait_exit(d.pid, 5s), 0) << read(d.log);
   const std::string log = read(d.log);
@@ -483,6 +493,13 @@ TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
   EXPECT_THAT(log, HasSubstr("INDEX.txt"));
   EXPECT_THAT(log, HasSubstr("running without depth frames (attract mode)"));
   EXPECT_THAT(log, Not(HasSubstr("No more lines")));  // fakenect never read it
+  // Nobody in front: the frame thread makes frames at half the display's 30 a second.
+  const std::string stats = read(dir_ / "stats.json");
+  const double published = json_number(stats, "run_published_packets");
+  const double seconds = json_number(stats, "run_seconds");
+  ASSERT_GT(seconds, 3) << stats;
+  EXPECT_LE(published / seconds, 16.5) << stats;
+  EXPECT_GE(published / seconds, 8) << stats;
 }
 
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
