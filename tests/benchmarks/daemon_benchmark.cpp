@@ -10,7 +10,8 @@
 // start-up's preparation of four characters apart), the peak RSS from the start.
 //
 // Run from a Release build: build/release/tests/benchmarks/bench_daemon. The figures name this
-// machine's load: compare runs made together, not across days.
+// machine's load: compare runs made together, not across days; for a gain, A/B in one run:
+// MIMIC_BENCH_MIMICD_B=/path/to/another/mimicd bench_daemon (A is this build's).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -24,6 +25,8 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
+#include <vector>
 
 #include <benchmark/benchmark.h>
 
@@ -77,14 +80,23 @@ double nested(const std::string& json, const std::string& object, const std::str
   return number("{" + m[1].str() + "}", key);
 }
 
-void run_daemon(benchmark::State& state, const std::string& scene, const std::string& extra) {
+// This build's mimicd, or with MIMIC_BENCH_MIMICD_B another build's (an A/B comparison: each
+// scene runs A then B, interleaved, so both see the same load).
+fs::path mimicd(bool b) {
+  const char* other = std::getenv("MIMIC_BENCH_MIMICD_B");
+  return b && other && *other ? fs::path(other) : kBuild / "firmware/app/mimicd";
+}
+
+void run_daemon(benchmark::State& state, const std::string& scene, const std::string& extra,
+                bool b) {
   const fs::path rec = recording(scene, extra);
   if (rec.empty()) {
     state.SkipWithError("mimic simulate failed");
     return;
   }
   const fs::path conf = config();
-  const fs::path stats = kBuild / "tests" / "benchmarks" / ("daemon-" + scene + ".json");
+  const fs::path stats =
+      kBuild / "tests" / "benchmarks" / ("daemon-" + scene + (b ? "-b" : "") + ".json");
   for (auto _ : state) {
     fs::remove(stats);
     const pid_t pid = ::fork();
@@ -94,9 +106,12 @@ void run_daemon(benchmark::State& state, const std::string& scene, const std::st
       ::setenv("FAKENECT_PATH", rec.c_str(), 1);
       ::setenv("LD_LIBRARY_PATH", MIMIC_FAKENECT_DIR, 1);
       ::unsetenv("MIMIC_GPIO_SCRIPT");
+      // As systemd starts it: without the host tools' heap tunables bench_main's restart set
+      // (huge pages, no trimming, 64 MB of top pad), which mimicd's resident set would show.
+      ::unsetenv("GLIBC_TUNABLES");
       const int fd = ::open((stats.string() + ".log").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       ::dup2(fd, 2);
-      const std::string exe = (kBuild / "firmware/app/mimicd").string();
+      const std::string exe = mimicd(b).string();
       ::execl(exe.c_str(), exe.c_str(), "--config", conf.c_str(), "--state-dir",
               (kBuild / "tests/benchmarks/state").c_str(), "--stats", stats.c_str(), nullptr);
       ::_exit(127);
@@ -133,13 +148,23 @@ void run_daemon(benchmark::State& state, const std::string& scene, const std::st
   state.counters["dropped_depth_frames"] = number(json, "dropped_depth_frames");
 }
 
-void BM_DaemonVisitor(benchmark::State& state) {
-  run_daemon(state, "visitor", "");
-}
-void BM_DaemonNobody(benchmark::State& state) {
-  run_daemon(state, "nobody", "--distance 8");
-}
-BENCHMARK(BM_DaemonVisitor)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
-BENCHMARK(BM_DaemonNobody)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+// Registered at start: with MIMIC_BENCH_MIMICD_B, each scene's A and B runs side by side.
+const bool kRegistered = [] {
+  const char* other = std::getenv("MIMIC_BENCH_MIMICD_B");
+  const bool ab = other && *other;
+  for (const auto& [name, extra] : {std::pair<std::string, std::string>{"visitor", ""},
+                                    std::pair<std::string, std::string>{"nobody", "--distance 8"}})
+    for (const bool b : ab ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
+      const std::string title = std::string("BM_Daemon/") + name + (ab ? (b ? "/B" : "/A") : "");
+      benchmark::RegisterBenchmark(title.c_str(),
+                                   [name = name, extra = extra, b](benchmark::State& state) {
+                                     run_daemon(state, name, extra, b);
+                                   })
+          ->Iterations(1)
+          ->Unit(benchmark::kSecond)
+          ->UseRealTime();
+    }
+  return true;
+}();
 
 }  // namespace
