@@ -4,7 +4,8 @@
 // with the four sample characters of configs/mimic.toml prepared. Each benchmark runs mimicd for
 // a 10 s simulated recording under fakenect, offscreen at 1280x720, and reads the figures mimicd
 // writes at exit (--stats). Two scenes: a visitor (Boxing_Toes), and nobody in front (the same
-// room with the body 8 m away, beyond the Kinect's range). The latency comes split by stage
+// room with the body 8 m away, beyond the Kinect's range); and the visitor at 320x240, where the
+// raster is short enough not to hold the next frame in the hand-off. The latency comes split by stage
 // (the Kinect adapter's queue, tracking, filter + retarget + solve, the hand-off to the render
 // thread, the render thread before its submission); CPU and steady RSS count from READY on (the
 // start-up's preparation of four characters apart), the peak RSS from the start.
@@ -56,13 +57,19 @@ fs::path recording(const std::string& name, const std::string& extra) {
   return dir;
 }
 
-// configs/mimic.toml as shipped (four characters, eight presets), drawn offscreen.
-fs::path config() {
-  const fs::path file = kBuild / "tests" / "benchmarks" / "mimic.toml";
+std::string fmt_name(const std::string& head, int width, int height, const std::string& tail) {
+  return head + std::to_string(width) + "x" + std::to_string(height) + tail;
+}
+
+// configs/mimic.toml as shipped (four characters, eight presets), drawn offscreen at this size.
+fs::path config(int width, int height) {
+  const fs::path file =
+      kBuild / "tests" / "benchmarks" / fmt_name("mimic-", width, height, ".toml");
   std::string text = read(kSource / "configs" / "mimic.toml");
   text = std::regex_replace(text, std::regex("backend = \"kms\""), "backend = \"surfaceless\"");
-  text = std::regex_replace(text, std::regex("width = 1920"), "width = 1280");
-  text = std::regex_replace(text, std::regex("height = 1080"), "height = 720");
+  text = std::regex_replace(text, std::regex("width = 1920"), "width = " + std::to_string(width));
+  text =
+      std::regex_replace(text, std::regex("height = 1080"), "height = " + std::to_string(height));
   text = std::regex_replace(text, std::regex("file = \"characters/"),
                             "file = \"" + (kSource / "configs" / "characters").string() + "/");
   std::ofstream(file) << text;
@@ -88,15 +95,16 @@ fs::path mimicd(bool b) {
 }
 
 void run_daemon(benchmark::State& state, const std::string& scene, const std::string& extra,
-                bool b) {
+                int width, int height, bool b) {
   const fs::path rec = recording(scene, extra);
   if (rec.empty()) {
     state.SkipWithError("mimic simulate failed");
     return;
   }
-  const fs::path conf = config();
+  const fs::path conf = config(width, height);
   const fs::path stats =
-      kBuild / "tests" / "benchmarks" / ("daemon-" + scene + (b ? "-b" : "") + ".json");
+      kBuild / "tests" / "benchmarks" /
+      fmt_name("daemon-" + scene + "-", width, height, (b ? "-b.json" : ".json"));
   for (auto _ : state) {
     fs::remove(stats);
     const pid_t pid = ::fork();
@@ -148,17 +156,26 @@ void run_daemon(benchmark::State& state, const std::string& scene, const std::st
   state.counters["dropped_depth_frames"] = number(json, "dropped_depth_frames");
 }
 
-// Registered at start: with MIMIC_BENCH_MIMICD_B, each scene's A and B runs side by side.
+// Registered at start: with MIMIC_BENCH_MIMICD_B, each scene's A and B runs side by side. The
+// visitor again at 320x240, where llvmpipe's raster is short: what the pipeline itself adds.
+struct Scene {
+  const char* name;
+  const char* simulate;
+  int width, height;
+};
 const bool kRegistered = [] {
   const char* other = std::getenv("MIMIC_BENCH_MIMICD_B");
   const bool ab = other && *other;
-  for (const auto& [name, extra] : {std::pair<std::string, std::string>{"visitor", ""},
-                                    std::pair<std::string, std::string>{"nobody", "--distance 8"}})
+  for (const Scene& scene :
+       {Scene{"visitor", "", 1280, 720}, Scene{"nobody", "--distance 8", 1280, 720},
+        Scene{"visitor", "", 320, 240}})
     for (const bool b : ab ? std::vector<bool>{false, true} : std::vector<bool>{false}) {
-      const std::string title = std::string("BM_Daemon/") + name + (ab ? (b ? "/B" : "/A") : "");
+      const std::string title = fmt_name(std::string("BM_Daemon/") + scene.name + "/", scene.width,
+                                         scene.height, ab ? (b ? "/B" : "/A") : "");
       benchmark::RegisterBenchmark(title.c_str(),
-                                   [name = name, extra = extra, b](benchmark::State& state) {
-                                     run_daemon(state, name, extra, b);
+                                   [scene, b](benchmark::State& state) {
+                                     run_daemon(state, scene.name, scene.simulate, scene.width,
+                                                scene.height, b);
                                    })
           ->Iterations(1)
           ->Unit(benchmark::kSecond)
