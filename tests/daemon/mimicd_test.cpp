@@ -47,8 +47,14 @@ using Clock = std::chrono::steady_clock;
 const fs::path kBuild(MIMIC_BINARY_DIR);
 const fs::path kSource(MIMIC_SOURCE_DIR);
 const fs::path kSamples(MIMIC_SAMPLES_DIR);
-// The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them.
+// The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them. Under a sanitizer
+// (mimicd's own code 5-10 times slower, on a machine shared by several builds) a render turn of
+// over 2 s was seen: 12 s there, so a slow frame is not judged a hang.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr std::chrono::seconds kWatchdogPeriod(12);
+#else
 constexpr std::chrono::seconds kWatchdogPeriod(4);
+#endif
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -85,24 +91,51 @@ struct Daemon {
   fs::path log;
 };
 
-// Starts mimicd with the environment of this process plus `env`.
+// Starts mimicd with the environment of this process plus `env`. Everything the child needs is
+// made before fork(): the test runs threads (Messages), and a child of a threaded process may
+// only make async-signal-safe calls until it execs. (Under ASan, setenv's malloc in the child
+// deadlocked on the allocator's lock that the notify thread held at the fork: an empty log and
+// no exit, as if mimicd hung.)
 Daemon start(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
              const fs::path& log) {
+  std::map<std::string, std::string> all;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    const std::size_t eq = entry.find('=');
+    if (eq != std::string::npos) all[entry.substr(0, eq)] = entry.substr(eq + 1);
+  }
+  if (!env.count("FAKENECT_PATH")) all.erase("FAKENECT_PATH");
+  all.erase("WATCHDOG_PID");
+  for (const auto& [k, v] : env) all[k] = v;
+  std::vector<std::string> entries;
+  for (const auto& [k, v] : all) entries.push_back(k + "=" + v);
+  // WATCHDOG_PID is the child's own pid, written into this buffer in the child.
+  std::string watchdog_pid = "WATCHDOG_PID=" + std::string(20, '\0');
+  std::vector<char*> envp;
+  for (auto& e : entries) envp.push_back(e.data());
+  if (env.count("WATCHDOG_USEC")) envp.push_back(watchdog_pid.data());
+  envp.push_back(nullptr);
+  const std::string exe = (kBuild / "firmware/app/mimicd").string();
+  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const std::string log_path = log.string();
+
   Daemon d;
   d.log = log;
   d.pid = ::fork();
   if (d.pid == 0) {
-    if (!env.count("FAKENECT_PATH")) ::unsetenv("FAKENECT_PATH");
-    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-    if (env.count("WATCHDOG_USEC")) ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    char digits[20];
+    int n = 0;
+    for (long pid = ::getpid(); pid > 0 && n < 20; pid /= 10)
+      digits[n++] = static_cast<char>('0' + pid % 10);
+    char* out = watchdog_pid.data() + 13;
+    while (n > 0) *out++ = digits[--n];
+    *out = '\0';
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, 1);
     ::dup2(fd, 2);
-    const std::string exe = (kBuild / "firmware/app/mimicd").string();
-    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
+    ::execve(exe.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
   return d;
