@@ -466,9 +466,12 @@ int run_daemon(const DaemonOptions& options) {
 
     // READY once a frame is shown (or 5 s after the threads started without a display: the
     // start-up's bakes do not count), then the STATUS line when it changed, at most once a
-    // second.
-    const bool due = !ready ? (render.presented() > 0 || now - threads_started > 5s)
-                            : now - last_status_time >= 1s;
+    // second. Not while the first display opening and frame are still under way: READY arms
+    // the watchdog, and a first frame slower than 5 s (seen under ASan on a loaded machine)
+    // was judged a stalled render thread; that wait is TimeoutStartSec's.
+    const bool due =
+        !ready ? (render.presented() > 0 || (now - threads_started > 5s && !render.starting()))
+               : now - last_status_time >= 1s;
     if (due) {
       const Pipeline::Names names = pipeline.names();
       const std::string line =

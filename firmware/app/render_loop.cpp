@@ -120,6 +120,7 @@ void RenderLoop::run() {
         renderer.reset();
         surface.reset();
         display_present_ = false;
+        starting_ = false;
         if (e.what() != last_problem)
           log::warn("display: none ({}); trying again, at most every 30 s", e.what());
         last_problem = e.what();
@@ -179,11 +180,13 @@ void RenderLoop::run() {
       }
       render_.add(ms_between(submit, done));
       if (!shown) {
+        starting_ = false;
         if (display_present_.exchange(false)) log::warn("display: no monitor connected; waiting");
         continue;
       }
       if (!display_present_.exchange(true) && presented_ > 0) log::info("display: back");
       const std::uint64_t presented = ++presented_;
+      starting_ = false;
       if (presented == 1) first_shown = done;
       presented_key_ = p.character_key;
       if (write_frames &&

@@ -42,6 +42,10 @@ class RenderLoop {
 
   const Heartbeat& heartbeat() const { return heartbeat_; }
   bool display_present() const { return display_present_.load(); }
+  // True while the display's first opening and first frame are under way (EGL set-up, shader
+  // builds: seconds on a loaded board); false once a frame was shown or the display was found
+  // missing.
+  bool starting() const { return starting_.load(); }
   std::uint64_t presented() const { return presented_.load(); }
   // The character_key of the last frame presented (the kiosk is switching until it is the
   // pipeline's).
@@ -66,6 +70,7 @@ class RenderLoop {
   Heartbeat heartbeat_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> display_present_{false};
+  std::atomic<bool> starting_{true};
   std::atomic<std::uint64_t> presented_{0};
   std::atomic<std::uint64_t> presented_key_{0};
   mutable std::mutex mutex_;
