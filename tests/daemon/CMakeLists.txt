@@ -6,8 +6,11 @@ mimic_add_test(test_service_notify
   DEPS mimic_system)
 
 if(MIMIC_HOST_TOOLS)  # the recording comes from `mimic simulate`
-  # Under ASan three of these fail for want of time (a first frame over 7 s, start-ups that say
-  # nothing within their limits): left out of the ASan run ("slow") until that is understood.
+  # Under ASan: two of the three failures were the test's own child hanging in malloc between
+  # fork and exec (fixed), the third a first frame over 7 s judged a stalled thread (READY now
+  # waits for it). FollowsSwitchesReloadsAndStops still misses its timing there on a loaded
+  # machine (the visitor first followed at 15 s, a stop in 1.7 s; no sanitizer report), so the
+  # ASan run still leaves these out ("slow").
   if(MIMIC_SANITIZE)
     set(mimicd_label slow)
   else()
