@@ -136,6 +136,9 @@ Stage prepare_stage(const config::Appliance& appliance, const fs::path& state_di
       config::Character character = ac.character;
       character.cache = choice.path;
       characters.push_back(scene::prepare_character(character, ac.presets, options));
+      // Its checks and preparation read the whole cache; the kiosk reads little of it a frame
+      // (the pipeline drops it again at every switch), so the start-up's peak stays low too.
+      characters.back().cache.release_resident();
       log::info("{}: ready with {} presets ({})", name, ac.presets.size(), choice.path.string());
     } catch (const Error& e) {
       log::error("skipping character {}: {}", name, e.what());
@@ -349,9 +352,10 @@ int run_daemon(const DaemonOptions& options) {
   initial.overlay_rgb.reserve(static_cast<std::size_t>(capture::kDepthPixels) * 3);
   LatestSlot<FramePacket> packets(initial);
   Samples latency, render_ms;
+  StageSamples stages;
   const Stall stall = stall_from_environment();
   stage.options.stall_after = stall.frame;
-  RenderLoop render(appliance.display, packets, latency, render_ms, stall.render);
+  RenderLoop render(appliance.display, packets, latency, render_ms, stages, stall.render);
   Pipeline pipeline(std::move(stage), source, packets);
   render.start();
   pipeline.start();
@@ -371,6 +375,11 @@ int run_daemon(const DaemonOptions& options) {
   std::string last_status;
   std::optional<std::future<ReloadResult>> reload;
   int status = 0;
+  // The figures of the running kiosk, from READY on (start-up's preparation apart).
+  Clock::time_point running_since{};
+  CpuTimes cpu_at_ready;
+  std::uint64_t running_rss = 0;
+  std::uint64_t published_at_ready = 0;
 
   while (true) {
     // Wait for input: the buttons' edges, or the signals.
@@ -457,9 +466,12 @@ int run_daemon(const DaemonOptions& options) {
 
     // READY once a frame is shown (or 5 s after the threads started without a display: the
     // start-up's bakes do not count), then the STATUS line when it changed, at most once a
-    // second.
-    const bool due = !ready ? (render.presented() > 0 || now - threads_started > 5s)
-                            : now - last_status_time >= 1s;
+    // second. Not while the first display opening and frame are still under way: READY arms
+    // the watchdog, and a first frame slower than 5 s (seen under ASan on a loaded machine)
+    // was judged a stalled render thread; that wait is TimeoutStartSec's.
+    const bool due =
+        !ready ? (render.presented() > 0 || (now - threads_started > 5s && !render.starting()))
+               : now - last_status_time >= 1s;
     if (due) {
       const Pipeline::Names names = pipeline.names();
       const std::string line =
@@ -468,7 +480,12 @@ int run_daemon(const DaemonOptions& options) {
       if (!ready) {
         notify.ready(line);
         ready = true;
-        if (!running) last_ping = now;  // the first ping half a period after READY
+        if (!running) {
+          last_ping = now;  // the first ping half a period after READY
+          running_since = now;
+          cpu_at_ready = process_cpu_times();
+          published_at_ready = packets.published();
+        }
         running = true;
         log::info("ready: {}", line);
       } else if (line != last_status) {
@@ -476,6 +493,7 @@ int run_daemon(const DaemonOptions& options) {
       }
       last_status = line;
       last_status_time = now;
+      if (running) running_rss = process_memory().rss;  // steady state, for --stats
     }
 
     // The watchdog: pinged at half its period, and only while both threads move.
@@ -506,6 +524,8 @@ int run_daemon(const DaemonOptions& options) {
 
   notify.stopping();
   const auto stopping = Clock::now();
+  // Before the threads end: llvmpipe's threads' times are only there while they live.
+  const CpuTimes cpu_at_stop = process_cpu_times();
   pipeline.stop();
   render.stop();
   if (reload) reload->wait();
@@ -521,16 +541,27 @@ int run_daemon(const DaemonOptions& options) {
       100 * (cpu.llvmpipe - cpu_at_start.llvmpipe) / wall, static_cast<double>(mem.peak) / 1e6,
       std::chrono::duration<double, std::milli>(Clock::now() - stopping).count());
   if (!options.stats.empty()) {
+    const double run =
+        running ? std::chrono::duration<double>(stopping - running_since).count() : 0;
+    const CpuTimes run_cpu = running ? cpu_at_stop : cpu_at_ready;
     try {
       write_file_atomic(
           options.stats,
-          fmt::format("{{\"frames\": {}, \"wall_seconds\": {:.3f}, \"latency_ms\": {}, "
-                      "\"render_ms\": {}, \"cpu_seconds\": {:.3f}, \"llvmpipe_seconds\": {:.3f}, "
-                      "\"rss_bytes\": {}, \"peak_rss_bytes\": {}, \"dropped_packets\": {}, "
-                      "\"dropped_depth_frames\": {}}}\n",
-                      render.presented(), wall, json_samples(latency), json_samples(render_ms),
-                      cpu.total - cpu_at_start.total, cpu.llvmpipe - cpu_at_start.llvmpipe, mem.rss,
-                      mem.peak, packets.dropped(), source.dropped_frames()));
+          fmt::format(
+              "{{\"frames\": {}, \"wall_seconds\": {:.3f}, \"latency_ms\": {}, "
+              "\"render_ms\": {}, \"queue_ms\": {}, \"tracking_ms\": {}, \"solve_ms\": {}, "
+              "\"handoff_ms\": {}, \"prepare_ms\": {}, \"cpu_seconds\": {:.3f}, "
+              "\"llvmpipe_seconds\": {:.3f}, \"run_seconds\": {:.3f}, \"run_cpu_seconds\": {:.3f}, "
+              "\"run_llvmpipe_seconds\": {:.3f}, \"rss_bytes\": {}, \"running_rss_bytes\": {}, "
+              "\"peak_rss_bytes\": {}, \"run_published_packets\": {}, \"dropped_packets\": {}, "
+              "\"dropped_depth_frames\": {}}}\n",
+              render.presented(), wall, json_samples(latency), json_samples(render_ms),
+              json_samples(stages.queue), json_samples(stages.tracking), json_samples(stages.solve),
+              json_samples(stages.handoff), json_samples(stages.prepare),
+              cpu.total - cpu_at_start.total, cpu.llvmpipe - cpu_at_start.llvmpipe, run,
+              run_cpu.total - cpu_at_ready.total, run_cpu.llvmpipe - cpu_at_ready.llvmpipe, mem.rss,
+              running_rss, mem.peak, packets.published() - published_at_ready, packets.dropped(),
+              source.dropped_frames()));
     } catch (const Error& e) {
       log::warn("stats: {}", e.what());
     }

@@ -23,11 +23,12 @@ double ms_between(Clock::time_point a, Clock::time_point b) {
 }  // namespace
 
 RenderLoop::RenderLoop(const config::Display& display, LatestSlot<FramePacket>& packets,
-                       Samples& latency, Samples& render, double stall_after)
+                       Samples& latency, Samples& render, StageSamples& stages, double stall_after)
     : display_(display),
       packets_(packets),
       latency_(latency),
       render_(render),
+      stages_(stages),
       stall_after_(stall_after) {
   hint_ = text_image("STEP IN FRONT OF ME\nAND MOVE", std::max(2, display_.height / 180));
 }
@@ -119,6 +120,7 @@ void RenderLoop::run() {
         renderer.reset();
         surface.reset();
         display_present_ = false;
+        starting_ = false;
         if (e.what() != last_problem)
           log::warn("display: none ({}); trying again, at most every 30 s", e.what());
         last_problem = e.what();
@@ -128,6 +130,7 @@ void RenderLoop::run() {
       }
     }
     if (!packets_.take(std::chrono::milliseconds(100))) continue;
+    const auto taken = Clock::now();
     FramePacket& p = packets_.front();
     try {
       if (p.character_key != drawn_key) {
@@ -167,14 +170,23 @@ void RenderLoop::run() {
       const auto submit = Clock::now();
       const bool shown = renderer->render(p.transforms);
       const auto done = Clock::now();
-      if (p.from_depth) latency_.add(ms_between(p.arrival, submit));
+      if (p.from_depth) {
+        latency_.add(ms_between(p.arrival, submit));
+        stages_.queue.add(ms_between(p.arrival, p.picked));
+        stages_.tracking.add(ms_between(p.picked, p.tracked));
+        stages_.solve.add(ms_between(p.tracked, p.published));
+        stages_.handoff.add(ms_between(p.published, taken));
+        stages_.prepare.add(ms_between(taken, submit));
+      }
       render_.add(ms_between(submit, done));
       if (!shown) {
+        starting_ = false;
         if (display_present_.exchange(false)) log::warn("display: no monitor connected; waiting");
         continue;
       }
       if (!display_present_.exchange(true) && presented_ > 0) log::info("display: back");
       const std::uint64_t presented = ++presented_;
+      starting_ = false;
       if (presented == 1) first_shown = done;
       presented_key_ = p.character_key;
       if (write_frames &&
@@ -187,7 +199,9 @@ void RenderLoop::run() {
                    << std::flush;
         ++written_;
       }
-      ++fps_frames_;
+      // The rate counts from the first frame shown (the display's opening is no frame time).
+      if (presented == 1) fps_since_ = done;
+      if (presented > 1) ++fps_frames_;
       const double since = std::chrono::duration<double>(done - fps_since_).count();
       if (since >= 1.0) {
         std::lock_guard lock(mutex_);

@@ -30,8 +30,9 @@ class RenderLoop {
   // stall_after: fault injection for the watchdog's test (MIMIC_STALL=render:SECONDS): the
   // thread stops moving this long after its first frame was shown (when the daemon says READY
   // and the watchdog starts), however long the display took to open; < 0: never.
+  // stages: the same latency split by stage (run_stats.hpp).
   RenderLoop(const config::Display& display, LatestSlot<FramePacket>& packets, Samples& latency,
-             Samples& render, double stall_after = -1);
+             Samples& render, StageSamples& stages, double stall_after = -1);
   ~RenderLoop();
   RenderLoop(const RenderLoop&) = delete;
   RenderLoop& operator=(const RenderLoop&) = delete;
@@ -41,11 +42,15 @@ class RenderLoop {
 
   const Heartbeat& heartbeat() const { return heartbeat_; }
   bool display_present() const { return display_present_.load(); }
+  // True while the display's first opening and first frame are under way (EGL set-up, shader
+  // builds: seconds on a loaded board); false once a frame was shown or the display was found
+  // missing.
+  bool starting() const { return starting_.load(); }
   std::uint64_t presented() const { return presented_.load(); }
   // The character_key of the last frame presented (the kiosk is switching until it is the
   // pipeline's).
   std::uint64_t presented_key() const { return presented_key_.load(); }
-  // Frames presented a second, over the last second or so.
+  // Frames presented a second, over the last second or so; -1 before a second of them.
   double fps() const;
   // Why the thread gave up (an error no retry mends: no GLES 3, a shader that does not build);
   // empty while it runs.
@@ -60,17 +65,19 @@ class RenderLoop {
   LatestSlot<FramePacket>& packets_;
   Samples& latency_;
   Samples& render_;
+  StageSamples& stages_;
   double stall_after_ = -1;
   Heartbeat heartbeat_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> display_present_{false};
+  std::atomic<bool> starting_{true};
   std::atomic<std::uint64_t> presented_{0};
   std::atomic<std::uint64_t> presented_key_{0};
   mutable std::mutex mutex_;
   std::string failure_;
   std::chrono::steady_clock::time_point fps_since_{};
   std::uint64_t fps_frames_ = 0;
-  double fps_ = 0;
+  double fps_ = -1;
   TextImage hint_;
   std::uint64_t written_ = 0;
   std::thread thread_;

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -46,8 +47,14 @@ using Clock = std::chrono::steady_clock;
 const fs::path kBuild(MIMIC_BINARY_DIR);
 const fs::path kSource(MIMIC_SOURCE_DIR);
 const fs::path kSamples(MIMIC_SAMPLES_DIR);
-// The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them.
+// The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them. Under a sanitizer
+// (mimicd's own code 5-10 times slower, on a machine shared by several builds) a render turn of
+// over 2 s was seen: 12 s there, so a slow frame is not judged a hang.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr std::chrono::seconds kWatchdogPeriod(12);
+#else
 constexpr std::chrono::seconds kWatchdogPeriod(4);
+#endif
 
 std::string read(const fs::path& p) {
   std::ifstream in(p);
@@ -84,24 +91,51 @@ struct Daemon {
   fs::path log;
 };
 
-// Starts mimicd with the environment of this process plus `env`.
+// Starts mimicd with the environment of this process plus `env`. Everything the child needs is
+// made before fork(): the test runs threads (Messages), and a child of a threaded process may
+// only make async-signal-safe calls until it execs. (Under ASan, setenv's malloc in the child
+// deadlocked on the allocator's lock that the notify thread held at the fork: an empty log and
+// no exit, as if mimicd hung.)
 Daemon start(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
              const fs::path& log) {
+  std::map<std::string, std::string> all;
+  for (char** e = environ; *e; ++e) {
+    const std::string entry(*e);
+    const std::size_t eq = entry.find('=');
+    if (eq != std::string::npos) all[entry.substr(0, eq)] = entry.substr(eq + 1);
+  }
+  if (!env.count("FAKENECT_PATH")) all.erase("FAKENECT_PATH");
+  all.erase("WATCHDOG_PID");
+  for (const auto& [k, v] : env) all[k] = v;
+  std::vector<std::string> entries;
+  for (const auto& [k, v] : all) entries.push_back(k + "=" + v);
+  // WATCHDOG_PID is the child's own pid, written into this buffer in the child.
+  std::string watchdog_pid = "WATCHDOG_PID=" + std::string(20, '\0');
+  std::vector<char*> envp;
+  for (auto& e : entries) envp.push_back(e.data());
+  if (env.count("WATCHDOG_USEC")) envp.push_back(watchdog_pid.data());
+  envp.push_back(nullptr);
+  const std::string exe = (kBuild / "firmware/app/mimicd").string();
+  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  const std::string log_path = log.string();
+
   Daemon d;
   d.log = log;
   d.pid = ::fork();
   if (d.pid == 0) {
-    if (!env.count("FAKENECT_PATH")) ::unsetenv("FAKENECT_PATH");
-    for (const auto& [k, v] : env) ::setenv(k.c_str(), v.c_str(), 1);
-    if (env.count("WATCHDOG_USEC")) ::setenv("WATCHDOG_PID", std::to_string(::getpid()).c_str(), 1);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    char digits[20];
+    int n = 0;
+    for (long pid = ::getpid(); pid > 0 && n < 20; pid /= 10)
+      digits[n++] = static_cast<char>('0' + pid % 10);
+    char* out = watchdog_pid.data() + 13;
+    while (n > 0) *out++ = digits[--n];
+    *out = '\0';
+    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     ::dup2(fd, 1);
     ::dup2(fd, 2);
-    const std::string exe = (kBuild / "firmware/app/mimicd").string();
-    std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    ::execv(exe.c_str(), argv.data());
+    ::execve(exe.c_str(), argv.data(), envp.data());
     ::_exit(127);
   }
   return d;
@@ -258,8 +292,8 @@ class MimicdTest : public ::testing::Test {
   }
 
   // The real libfreenect (no Kinect on this machine: "no Kinect attached") and the libgpiod
-  // stand-in. Not fakenect: pointed at a folder without INDEX.txt it calls exit(1) from the
-  // Kinect adapter's thread, which is fakenect's behaviour, not a missing Kinect.
+  // stand-in. (Under fakenect a folder it cannot play is refused by the Kinect adapter before
+  // fakenect sees it: ReplayWithoutIndexAttracts.)
   std::map<std::string, std::string> environment(const fs::path& socket) {
     return {{"MIMIC_SAMPLES", kSamples.string()},
             {"MIMIC_CACHE", (kSamples / "caches").string()},
@@ -412,6 +446,14 @@ TEST_F(MimicdTest, FollowsSwitchesReloadsAndStops) {
   EXPECT_THAT(stats, HasSubstr("\"latency_ms\": {\"count\": "));
 }
 
+// A top-level number of mimicd's --stats JSON ("key": 12.5); NaN when it is not there.
+double json_number(const std::string& json, const std::string& key) {
+  const std::string head = "\"" + key + "\": ";
+  const std::size_t at = json.find(head);
+  if (at == std::string::npos) return std::nan("");
+  return std::strtod(json.c_str() + at + head.size(), nullptr);
+}
+
 // The installer view's corner (320x240 frames: 30 % of the width, 16 pixels in, top right),
 // as fractions of its pixels: the depth picture's tinted person (blue), and dark grey.
 struct Corner {
@@ -458,6 +500,39 @@ TEST_F(MimicdTest, TheInstallerViewShowsTheDepthPictureUntilTheKinectGoes) {
   const Corner last = installer_corner(render::read_png(dir_ / "frames" / rows.back().file));
   EXPECT_LT(last.person, 0.001) << "the last depth picture is shown as if it were live";
   EXPECT_GT(last.dark, 0.5);
+}
+
+// fakenect itself calls exit(1) for a FAKENECT_PATH without INDEX.txt (and crashes on a truncated
+// file): the Kinect adapter checks the folder first, says why in the journal, and the kiosk runs
+// without depth frames. The first status line says "starting", not a rate of 0.0 fps.
+TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
+  const fs::path config = write_config();
+  const fs::path empty = dir_ / "not-a-dump";
+  fs::create_directories(empty);
+  write_file_atomic(empty / "d-1.0-0.pgm", "P5 640 480 65535\n");
+  Messages notify(dir_ / "notify");
+  auto env = environment(notify.path());
+  replay(env, empty);
+  const Daemon d = start({"--config", config.string(), "--stats", (dir_ / "stats.json").string()},
+                         env, dir_ / "mimicd.log");
+  ASSERT_GE(notify.wait_for("READY=1", 90s), 0) << read(d.log);
+  EXPECT_THAT(notify.all().front().second, HasSubstr(": no Kinect, starting"));
+  EXPECT_THAT(notify.all().front().second, Not(HasSubstr("0.0 fps")));
+  std::this_thread::sleep_for(4s);
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0) << read(d.log);
+  const std::string log = read(d.log);
+  EXPECT_THAT(log, HasSubstr("FAKENECT_PATH=" + empty.string() + " cannot be replayed"));
+  EXPECT_THAT(log, HasSubstr("INDEX.txt"));
+  EXPECT_THAT(log, HasSubstr("running without depth frames (attract mode)"));
+  EXPECT_THAT(log, Not(HasSubstr("No more lines")));  // fakenect never read it
+  // Nobody in front: the frame thread makes frames at half the display's 30 a second.
+  const std::string stats = read(dir_ / "stats.json");
+  const double published = json_number(stats, "run_published_packets");
+  const double seconds = json_number(stats, "run_seconds");
+  ASSERT_GT(seconds, 3) << stats;
+  EXPECT_LE(published / seconds, 16.5) << stats;
+  EXPECT_GE(published / seconds, 8) << stats;
 }
 
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
