@@ -7,12 +7,12 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include <fmt/format.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 
 namespace mimic {
 namespace {
@@ -26,7 +26,7 @@ void write_all(int fd, const std::byte* data, std::size_t size, const std::strin
     const ssize_t n = ::write(fd, data, size);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw error_at(where, "write failed: " + errno_text());
+      throw error_at(where, "write failed: " + errno_text(), ErrorKind::io);
     }
     data += n;
     size -= static_cast<std::size_t>(n);
@@ -43,20 +43,26 @@ void fsync_directory(const std::filesystem::path& dir) {
 }  // namespace
 
 void write_file_atomic(const std::filesystem::path& path, const std::function<void(int fd)>& fill) {
+  // rename() over a device node or a FIFO would replace it: outputs go to regular files or new
+  // paths only (core/file_policy.hpp).
+  check_output_file(path);
   const std::filesystem::path dir = path.parent_path();
   std::string tmpl = (dir.empty() ? std::filesystem::path(".") : dir).string() + "/." +
                      path.filename().string() + ".tmp-XXXXXX";
   int fd = ::mkstemp(tmpl.data());
-  if (fd < 0) throw error_at(path.string(), "cannot create a temporary file: " + errno_text());
+  if (fd < 0)
+    throw error_at(path.string(), "cannot create a temporary file: " + errno_text(),
+                   ErrorKind::cannot_create);
   try {
     fill(fd);
-    if (::fsync(fd) != 0) throw error_at(path.string(), "fsync failed: " + errno_text());
+    if (::fsync(fd) != 0)
+      throw error_at(path.string(), "fsync failed: " + errno_text(), ErrorKind::io);
     ::fchmod(fd, 0644);
     // close() releases the descriptor even when it fails (Linux): never close it a second time,
     // another thread may own that number by then.
     const int closed = ::close(fd);
     fd = -1;
-    if (closed != 0) throw error_at(path.string(), "close failed: " + errno_text());
+    if (closed != 0) throw error_at(path.string(), "close failed: " + errno_text(), ErrorKind::io);
   } catch (...) {
     if (fd >= 0) ::close(fd);
     ::unlink(tmpl.c_str());
@@ -65,7 +71,7 @@ void write_file_atomic(const std::filesystem::path& path, const std::function<vo
   if (::rename(tmpl.c_str(), path.c_str()) != 0) {
     const std::string why = errno_text();
     ::unlink(tmpl.c_str());
-    throw error_at(path.string(), "rename failed: " + why);
+    throw error_at(path.string(), "rename failed: " + why, ErrorKind::cannot_create);
   }
   fsync_directory(dir);
 }
@@ -80,50 +86,50 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view text)
 }
 
 std::string read_file(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw error_at(path.string(), "cannot open for reading");
-  // One allocation of the size the file has now, then reads until the end (a file that grows
-  // meanwhile is read whole; one that shrinks ends early): no stream buffer grown by copies.
-  std::error_code ec;
-  const std::uintmax_t size = std::filesystem::file_size(path, ec);
-  std::string text;
-  if (!ec) text.reserve(static_cast<std::size_t>(size));
-  char chunk[1 << 16];
-  while (in.read(chunk, sizeof chunk) || in.gcount() > 0)
-    text.append(chunk, static_cast<std::size_t>(in.gcount()));
-  if (in.bad()) throw error_at(path.string(), "read failed");
-  return text;
+  // Bounded too: a FIFO, a device or /dev/zero named as any input is refused, not read forever.
+  return read_regular_file(path, input_limit::any);
 }
 
-std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+namespace {
+
+// The one bounded reader: the whole file (head == max_bytes) or its first `head` bytes.
+std::string read_bounded(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                         std::uintmax_t head) {
   // O_NONBLOCK: a FIFO put in the file's place would block open() until a writer came.
   const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
-  if (fd < 0) throw error_at(path.string(), "cannot open for reading: " + errno_text());
+  if (fd < 0)
+    throw error_at(
+        path.string(),
+        errno == ENOENT ? std::string("no such file") : "cannot open for reading: " + errno_text(),
+        ErrorKind::no_input);
   struct FdCloser {
     int fd;
     ~FdCloser() { ::close(fd); }
   } closer{fd};
   struct stat st {};
-  if (::fstat(fd, &st) != 0) throw error_at(path.string(), "cannot stat: " + errno_text());
+  if (::fstat(fd, &st) != 0)
+    throw error_at(path.string(), "cannot stat: " + errno_text(), ErrorKind::io);
   if (!S_ISREG(st.st_mode))
-    throw error_at(path.string(), "not a regular file (a directory, FIFO, socket or device)");
+    throw error_at(path.string(),
+                   fmt::format("is {}, not a regular file", file_type_name(st.st_mode)),
+                   ErrorKind::no_input);
   const auto size = static_cast<std::uintmax_t>(st.st_size);
   if (size > max_bytes)
     throw error_at(path.string(),
                    fmt::format("{} bytes, more than the {} this input may have", size, max_bytes));
   const std::uintmax_t cap = max_bytes < UINTMAX_MAX ? max_bytes + 1 : max_bytes;
   std::string text;
-  text.resize(static_cast<std::size_t>(size));
+  text.resize(static_cast<std::size_t>(std::min(size, head)));
   std::size_t used = 0;
-  while (true) {
+  while (used < head) {
     // Past the size fstat gave, the file grew: read on, a byte past the limit at most.
     if (used == text.size())
-      text.resize(static_cast<std::size_t>(
-          std::min<std::uintmax_t>(cap, std::max<std::uintmax_t>(2 * text.size(), 4096))));
+      text.resize(static_cast<std::size_t>(std::min<std::uintmax_t>(
+          std::min(cap, head), std::max<std::uintmax_t>(2 * text.size(), 4096))));
     const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
     if (n < 0) {
       if (errno == EINTR) continue;
-      throw error_at(path.string(), "read failed: " + errno_text());
+      throw error_at(path.string(), "read failed: " + errno_text(), ErrorKind::io);
     }
     if (n == 0) break;
     used += static_cast<std::size_t>(n);
@@ -133,6 +139,17 @@ std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t 
   }
   text.resize(used);
   return text;
+}
+
+}  // namespace
+
+std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes) {
+  return read_bounded(path, max_bytes, max_bytes < UINTMAX_MAX ? max_bytes + 1 : max_bytes);
+}
+
+std::string read_regular_file_head(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                                   std::size_t head_bytes) {
+  return read_bounded(path, max_bytes, std::min<std::uintmax_t>(head_bytes, max_bytes));
 }
 
 }  // namespace mimic

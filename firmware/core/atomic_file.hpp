@@ -19,12 +19,18 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view text)
 // into it (e.g. libpng); the same guarantees as above.
 void write_file_atomic(const std::filesystem::path& path, const std::function<void(int fd)>& fill);
 
-// Reads a whole file; throws mimic::Error naming it when it cannot.
+// Reads a whole input file of any kind (read_regular_file with input_limit::any); throws
+// mimic::Error naming it when it cannot. Prefer read_regular_file with the limit of its kind.
 std::string read_file(const std::filesystem::path& path);
 
 // Reads a whole input file that must be a regular file (not a FIFO, device, socket or directory:
 // those could block or never end) of at most max_bytes, reading no more than that even when the
 // file grows meanwhile. Throws mimic::Error naming the path and what was wrong.
 std::string read_regular_file(const std::filesystem::path& path, std::uintmax_t max_bytes);
+
+// The same checks, but returns only the first head_bytes (fewer when the file is shorter): for a
+// header to check before a library reads the whole file.
+std::string read_regular_file_head(const std::filesystem::path& path, std::uintmax_t max_bytes,
+                                   std::size_t head_bytes);
 
 }  // namespace mimic

@@ -79,6 +79,6 @@ TEST(ReadRegularFile, RefusesWhatIsTooLargeOrNotARegularFile) {
   const fs::path fifo = dir / "fifo";
   ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
   EXPECT_NE(message(fifo, 100).find("not a regular file"), std::string::npos);
-  EXPECT_NE(message(dir / "missing", 100).find("cannot open for reading"), std::string::npos);
+  EXPECT_NE(message(dir / "missing", 100).find("no such file"), std::string::npos);
   fs::remove_all(dir);
 }
