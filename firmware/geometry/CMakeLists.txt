@@ -5,6 +5,6 @@ mimic_add_library(mimic_geometry
 # Host-only: reading OBJ/PLY/OFF/STL/glTF/FBX through assimp (the board reads the cache only).
 if(MIMIC_HOST_TOOLS)
   mimic_add_library(mimic_import
-    SOURCES import.cpp
+    SOURCES import.cpp import_limits.cpp
     DEPS mimic_geometry assimp::assimp)
 endif()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -11,15 +12,22 @@
 #include <assimp/Importer.hpp>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/core/log.hpp"
+#include "firmware/geometry/import_limits.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 
 namespace mimic::geometry {
 namespace {
 
+constexpr int kMaxNodeDepth = 256;
+
 // Appends the triangles of every mesh below `node`, positions moved by the node transforms.
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-             std::vector<double>& V, std::vector<int>& F) {
+             std::vector<double>& V, std::vector<int>& F, const std::string& where, int depth) {
+  // assimp builds node trees of any depth from a file; this walk is recursive.
+  if (depth > kMaxNodeDepth)
+    throw error_at(where, fmt::format("nodes nested more than {} deep", kMaxNodeDepth));
   const aiMatrix4x4 transform = parent * node.mTransformation;
   for (unsigned m = 0; m < node.mNumMeshes; ++m) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[m]];
@@ -27,26 +35,38 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
     const int base = static_cast<int>(V.size() / 3);
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = transform * mesh.mVertices[v];
+      for (const ai_real c : {p.x, p.y, p.z})
+        if (!std::isfinite(c) || std::abs(c) > kMaxCoordinate)
+          throw error_at(where, fmt::format("vertex {} of mesh '{}' is at ({}, {}, {}): expected "
+                                            "finite coordinates of magnitude at most {:g}",
+                                            v, mesh.mName.C_Str(), p.x, p.y, p.z, kMaxCoordinate));
       V.insert(V.end(),
                {static_cast<double>(p.x), static_cast<double>(p.y), static_cast<double>(p.z)});
     }
     for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
       const aiFace& face = mesh.mFaces[f];
       if (face.mNumIndices != 3) continue;  // points and lines left by triangulation
-      for (int k = 0; k < 3; ++k) F.push_back(base + static_cast<int>(face.mIndices[k]));
+      for (int k = 0; k < 3; ++k) {
+        if (face.mIndices[k] >= mesh.mNumVertices)
+          throw error_at(where,
+                         fmt::format("face {} of mesh '{}' names vertex {} of {}", f,
+                                     mesh.mName.C_Str(), face.mIndices[k], mesh.mNumVertices));
+        F.push_back(base + static_cast<int>(face.mIndices[k]));
+      }
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c)
-    collect(scene, *node.mChildren[c], transform, V, F);
+    collect(scene, *node.mChildren[c], transform, V, F, where, depth + 1);
 }
 
 }  // namespace
 
 ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptions& options) {
   const std::string where = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw error_at(where, "cannot read the mesh: no such file");
+  // A regular file of bounded size before anything opens it (assimp would read a FIFO forever),
+  // whose declared counts fit in it (assimp reserves what a header declares).
+  check_input_file(path, input_limit::mesh);
+  check_declared_counts(path);
   ImportResult result;
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -65,7 +85,7 @@ ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptio
       throw error_at(where, fmt::format("cannot read the mesh: {}", importer.GetErrorString()));
     std::vector<double> V;
     std::vector<int> F;
-    collect(*scene, *scene->mRootNode, aiMatrix4x4(), V, F);
+    collect(*scene, *scene->mRootNode, aiMatrix4x4(), V, F, where, 0);
     if (F.empty()) throw error_at(where, "the file holds no triangles");
     result.mesh.V =
         Eigen::Map<const Vertices>(V.data(), static_cast<Eigen::Index>(V.size() / 3), 3);

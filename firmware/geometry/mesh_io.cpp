@@ -1,6 +1,7 @@
 #include "firmware/geometry/mesh_io.hpp"
 
 #include <charconv>
+#include <cmath>
 #include <string_view>
 #include <vector>
 
@@ -8,6 +9,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 
 namespace mimic::geometry {
 namespace {
@@ -44,6 +46,11 @@ class Tokens {
     const auto [p, ec] = std::from_chars(begin, end, v);
     if (ec != std::errc() || p != end)
       throw error_at(at(), fmt::format("'{}' is not {} (a number)", token, expected));
+    // from_chars takes "nan" and "inf"; they (and 1e300, whose square is infinite) would poison
+    // every length and area downstream.
+    if (!std::isfinite(v) || std::abs(v) > kMaxCoordinate)
+      throw error_at(at(), fmt::format("'{}' is not {} (a finite number of magnitude at most {:g})",
+                                       token, expected, kMaxCoordinate));
     return v;
   }
   std::string at() const { return fmt::format("{}:{}", where_, line_); }
@@ -86,7 +93,7 @@ void write_off(const std::filesystem::path& path, const TriMesh& mesh) {
 }
 
 TriMesh read_off(const std::filesystem::path& path) {
-  const std::string text = read_file(path);
+  const std::string text = read_regular_file(path, input_limit::mesh);
   Tokens in(text, path.string());
   const std::string_view magic = in.next("the OFF header");
   if (magic != "OFF")

@@ -109,8 +109,7 @@ TEST(Import, RefusesZeroAreaFaces) {
 }
 
 TEST(Import, RefusesUnreadableFiles) {
-  EXPECT_THAT(import_error("/nonexistent/dir/ghost.obj"),
-              HasSubstr("ghost.obj: cannot read the mesh: no such file"));
+  EXPECT_THAT(import_error("/nonexistent/dir/ghost.obj"), HasSubstr("ghost.obj: no such file"));
   const auto garbage = write("garbage.glb", std::string("\x01\x02\x03 this is not a mesh"));
   EXPECT_THAT(import_error(garbage), HasSubstr("garbage.glb: cannot read the mesh"));
   const auto empty = write("empty.obj", "# nothing\n");
