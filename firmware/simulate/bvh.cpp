@@ -8,11 +8,18 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 
 namespace mimic::simulate {
 namespace {
+
+// Far beyond a real skeleton (a full-body capture with fingers has about 70 joints, 10 deep).
+constexpr int kMaxBvhDepth = 64;
+constexpr std::size_t kMaxBvhJoints = 1024;
+// Offsets and positions in the clip's unit (cm or m), angles in degrees: 1e6 covers them all.
+constexpr double kMaxMagnitude = 1e6;
 
 struct Token {
   std::string text;
@@ -53,7 +60,7 @@ class Parser {
     expect("HIERARCHY");
     const Token& root = next();
     if (lower(root.text) != "root") fail(root, "expected ROOT, found '" + root.text + "'");
-    parse_joint(clip, -1, false);
+    parse_joint(clip, -1, false, 1);
     std::size_t channels = 0;
     for (const BvhJoint& j : clip.joints) channels += j.channels.size();
     expect("MOTION");
@@ -79,7 +86,8 @@ class Parser {
     }
     clip.motion.resize(n, static_cast<Eigen::Index>(channels));
     for (Eigen::Index f = 0; f < n; ++f)
-      for (Eigen::Index c = 0; c < clip.motion.cols(); ++c) clip.motion(f, c) = number(next());
+      for (Eigen::Index c = 0; c < clip.motion.cols(); ++c)
+        clip.motion(f, c) = bounded(next(), "a channel value");
     // Exporters miscount now and then (Boxing_Toes.bvh holds one frame more than it declares):
     // whole extra frames are ignored with a warning, anything else is an error.
     const std::size_t extra = tokens_.size() - pos_;
@@ -122,11 +130,27 @@ class Parser {
   Eigen::Vector3d offset() {
     expect("OFFSET");
     Eigen::Vector3d o;
-    for (int k = 0; k < 3; ++k) o[k] = number(next());
+    for (int k = 0; k < 3; ++k) o[k] = bounded(next(), "an offset");
     return o;
   }
 
-  void parse_joint(BvhClip& clip, int parent, bool end_site) {
+  // A number a skeleton can use: finite and within kMaxMagnitude (1e300 offsets would turn every
+  // pose into infinities downstream).
+  double bounded(const Token& t, const char* what) const {
+    const double v = number(t);
+    if (std::abs(v) > kMaxMagnitude)
+      fail(t, fmt::format("{} of {} (expected at most {:g} in magnitude)", what, t.text,
+                          kMaxMagnitude));
+    return v;
+  }
+
+  // Recursive on the hierarchy's nesting, which `depth` bounds (a deep file would overflow the
+  // stack otherwise); the joint count bounds the work.
+  void parse_joint(BvhClip& clip, int parent, bool end_site, int depth) {
+    if (depth > kMaxBvhDepth)
+      fail(tokens_[pos_ - 1], fmt::format("joints nested more than {} deep", kMaxBvhDepth));
+    if (clip.joints.size() >= kMaxBvhJoints)
+      fail(tokens_[pos_ - 1], fmt::format("more than {} joints", kMaxBvhJoints));
     BvhJoint j;
     j.parent = parent;
     j.end_site = end_site;
@@ -159,9 +183,9 @@ class Parser {
       if (end_site)
         fail(t, "expected '}' closing End Site of '" + clip.joints[to_size(parent)].name + "'");
       if (w == "joint")
-        parse_joint(clip, index, false);
+        parse_joint(clip, index, false, depth + 1);
       else if (w == "end")
-        parse_joint(clip, index, true);
+        parse_joint(clip, index, true, depth + 1);
       else
         fail(t,
              "expected JOINT, End Site or '}' in joint '" + j.name + "', found '" + t.text + "'");
@@ -240,7 +264,7 @@ BvhClip parse_bvh(const std::string& text, const std::string& name) {
 }
 
 BvhClip read_bvh(const std::filesystem::path& path) {
-  return parse_bvh(read_file(path), path.string());
+  return parse_bvh(read_regular_file(path, input_limit::motion), path.string());
 }
 
 JointFrames bvh_rest_pose(const BvhClip& clip) {
