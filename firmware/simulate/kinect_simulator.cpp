@@ -11,6 +11,7 @@
 
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/simulate/truth_csv.hpp"
 
@@ -324,6 +325,12 @@ int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int
                      bool overwrite) {
   if (frames < 0) throw error_at("--frames", fmt::format("{}: expected a count >= 0", frames));
   const int n = frames > 0 ? frames : sim.frame_count();
+  if (n > kMaxSimulatedFrames)
+    throw error_at("--frames", fmt::format("{} frames: expected at most {} ({} minutes at 30 Hz)",
+                                           n, kMaxSimulatedFrames, kMaxSimulatedFrames / 1800));
+  // A depth frame (PGM, 16-bit 640x480) plus its accelerometer sample and truth rows.
+  const std::uintmax_t frame_bytes = 640 * 480 * 2 + 4096;
+  check_free_space(out, static_cast<std::uintmax_t>(n) * frame_bytes);
   capture::DumpWriter writer(out, overwrite);
   const double wall0 = 1700000000.0;
   const std::uint32_t tick0 = 1000000;

@@ -117,11 +117,16 @@ class KinectSimulator {
   Eigen::Matrix<float, Eigen::Dynamic, 3, Eigen::RowMajor> body_, shifted_;
 };
 
+// The longest recording simulated at once: 20 minutes at 30 Hz (about 22 GB of depth frames);
+// more would fill a disk without telling anything a shorter one does not.
+inline constexpr int kMaxSimulatedFrames = 36000;
+
 // Writes `frames` frames (0: the scene's frame_count()) as a fakenect dump in `out` (INDEX.txt,
 // a-*.dump with the placement's gravity, d-*.pgm; wall clock 1/30 s apart from 1700000000.0,
 // device timestamps 2,000,000 ticks apart from 1,000,000) plus out/truth.csv (truth_csv.hpp,
 // version 2: a row per person present per frame). Refuses a folder holding a dump unless
-// `overwrite`. Returns the frames written.
+// `overwrite`, more than kMaxSimulatedFrames, and a folder whose filesystem lacks the space for
+// them (checked before the first frame). Returns the frames written.
 int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int frames,
                      bool overwrite);
 
