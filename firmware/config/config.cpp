@@ -12,7 +12,10 @@
 #include <toml++/toml.h>
 #include <Eigen/Geometry>
 
+#include "firmware/config/toml_limits.hpp"
+#include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 
 #ifndef MIMIC_DEFAULT_SAMPLES_DIR
 #define MIMIC_DEFAULT_SAMPLES_DIR "/usr/share/mimic/samples"
@@ -20,6 +23,18 @@
 
 namespace mimic::config {
 namespace fs = std::filesystem;
+
+namespace {
+
+// Every TOML file goes through here: a regular file of bounded size (no FIFO, device or huge
+// file), its nesting bounded before toml++ recurses into it.
+toml::table parse_toml_file(const fs::path& file) {
+  const std::string text = read_regular_file(file, input_limit::config);
+  check_toml_limits(text, file.string());
+  return toml::parse(text, file.string());
+}
+
+}  // namespace
 
 std::string Where::str() const {
   if (line <= 0) return file;
@@ -84,13 +99,16 @@ class Reader {
   void error(const Where& w, std::string message) { diag_.error(w, std::move(message)); }
 
   std::optional<toml::table> parse() {
-    std::error_code ec;
-    if (!fs::is_regular_file(file_, ec)) {
-      error(at_file(), "cannot read the file (expected an existing TOML file)");
-      return std::nullopt;
-    }
     try {
-      return toml::parse_file(file_.string());
+      return parse_toml_file(file_);
+    } catch (const Error& e) {
+      // The diagnostic names the file already: the reason alone.
+      std::string reason = e.what();
+      if (const std::string prefix = file_.string() + ": "; reason.starts_with(prefix))
+        reason.erase(0, prefix.size());
+      error(at_file(),
+            fmt::format("cannot read the file: {} (expected an existing TOML file)", reason));
+      return std::nullopt;
     } catch (const toml::parse_error& e) {
       const auto& b = e.source().begin;
       error({file_.string(), static_cast<int>(b.line), static_cast<int>(b.column)},
@@ -872,11 +890,12 @@ Appliance load_appliance(const fs::path& file, const LoadOptions& options) {
 
 ConfigKind config_kind(const fs::path& file) {
   try {
-    const toml::table root = toml::parse_file(file.string());
+    const toml::table root = parse_toml_file(file);
     if (root.contains("character")) return ConfigKind::appliance;
     if (root.contains("mesh")) return ConfigKind::character;
     if (root.contains("map")) return ConfigKind::preset;
   } catch (const toml::parse_error&) {
+  } catch (const Error&) {  // unreadable: the reader it falls to describes why
   }
   return ConfigKind::unknown;
 }

@@ -7,7 +7,7 @@ target_compile_definitions(mimic_config_test_support PRIVATE MIMIC_BINARY_DIR="$
 target_link_libraries(mimic_config_test_support PUBLIC mimic_geometry GTest::gtest PRIVATE mimic_warnings)
 
 mimic_add_test(test_config
-  SOURCES config_errors_test.cpp handle_regions_test.cpp
+  SOURCES config_errors_test.cpp handle_regions_test.cpp toml_limits_test.cpp
   DEPS mimic_config mimic_config_test_support fmt::fmt)
 
 # The tool's tests: a host build (the cross builds make no host tools).

@@ -198,7 +198,7 @@ TEST(CharacterErrors, MissingFile) {
   Diagnostics d;
   read_character(dir / "none.toml", options(), d);
   EXPECT_EQ(diagnostics_in(d, dir / "none.toml"),
-            "0:0: cannot read the file (expected an existing TOML file)");
+            "0:0: cannot read the file: no such file (expected an existing TOML file)");
   EXPECT_THROW(load_character(dir / "none.toml", options()), Error);
 }
 
