@@ -3,7 +3,7 @@
 # validation.
 mimic_add_library(mimic_config
   SOURCES config.cpp handle_regions.cpp toml_limits.cpp validate.cpp
-  DEPS mimic_geometry mimic_core Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
+  DEPS mimic_capture mimic_geometry mimic_core Eigen3::Eigen fmt::fmt tomlplusplus::tomlplusplus)
 # Where ${MIMIC_SAMPLES} points when the environment does not say: the build tree's samples/
 # for a host build (what the fetch fills), the installed data dir otherwise.
 if(MIMIC_HOST_TOOLS)

@@ -10,6 +10,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/geometry/adjacency.hpp"
 
 namespace mimic::config {
@@ -61,11 +62,11 @@ std::vector<int> read_vertex_file(const HandleRegion& h, int vertex_count, Diagn
   std::vector<int> out;
   std::string text;
   try {
-    text = read_file(h.vertex_file);
-  } catch (const Error&) {
+    text = read_regular_file(h.vertex_file, input_limit::table);
+  } catch (const Error& e) {
     diag.error(h.where, fmt::format("handle '{}': cannot read the vertex file {} (expected a "
                                     "text file of vertex indices)",
-                                    h.name, h.vertex_file.string()));
+                                    h.name, e.what()));
     return out;
   }
   int line = 1;

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/geometry/mesh_check.hpp"
 #include "firmware/geometry/mesh_clean.hpp"
@@ -89,6 +90,16 @@ void check_kinect(const Kinect& kinect, Diagnostics& diag) {
                fmt::format("replay folder {} has no INDEX.txt (expected a fakenect dump folder, "
                            "as `mimic record` writes)",
                            kinect.replay.string()));
+  else
+    // Every file the index lists, read as the replay will: missing, truncated or corrupt frames
+    // are named here rather than found by the kiosk.
+    try {
+      capture::validate_dump(kinect.replay);
+    } catch (const Error& e) {
+      diag.error(kinect.replay_where,
+                 fmt::format("replay folder {} is not a usable fakenect dump: {}",
+                             kinect.replay.string(), e.what()));
+    }
 }
 
 void check_appliance(const Appliance& appliance, Diagnostics& diag) {

@@ -589,8 +589,8 @@ TEST_F(ValidationErrors, RegionsOverlap) {
 
 TEST_F(ValidationErrors, VertexFileUnreadable) {
   EXPECT_EQ(check("[[handle]]\nname = \"a\"\nvertices = \"a.txt\"\n"),
-            fmt::format("4:1: handle 'a': cannot read the vertex file {} (expected a text file of "
-                        "vertex indices)",
+            fmt::format("4:1: handle 'a': cannot read the vertex file {}: no such file (expected a "
+                        "text file of vertex indices)",
                         (dir_ / "a.txt").string()));
 }
 
