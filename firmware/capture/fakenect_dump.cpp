@@ -14,6 +14,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 
 namespace mimic::capture {
 namespace fs = std::filesystem;
@@ -74,7 +75,7 @@ std::string read_whole(const fs::path& path) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
     throw error_at(path.string(), "missing or not a regular file");
-  return read_file(path);
+  return read_regular_file(path, input_limit::dump_frame);
 }
 
 // Checks a binary PNM header "MAGIC W H MAXVAL" + one whitespace; returns the header's length.
@@ -128,7 +129,7 @@ DumpIndex read_dump_index(const fs::path& dir) {
   if (!fs::is_directory(dir, ec)) throw error_at(dir.string(), "not a folder");
   if (!fs::is_regular_file(index_path, ec))
     throw error_at(index_path.string(), "missing: a fakenect dump lists its files in INDEX.txt");
-  const std::string text = read_file(index_path);
+  const std::string text = read_regular_file(index_path, input_limit::dump_index);
   DumpIndex index;
   index.dir = dir;
   std::istringstream in(text);
@@ -238,7 +239,7 @@ DumpWriter::DumpWriter(fs::path dir, bool overwrite) : dir_(std::move(dir)) {
   if (fs::exists(index_path)) {
     if (!overwrite)
       throw error_at(index_path.string(), "exists already; choose another folder (or overwrite)");
-    std::istringstream old(read_file(index_path));
+    std::istringstream old(read_regular_file(index_path, input_limit::dump_index));
     for (std::string line; std::getline(old, line);)
       if (!line.empty() && line.find('/') == std::string::npos) fs::remove(dir_ / line, ec);
     fs::remove(index_path, ec);

@@ -13,6 +13,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/core/index.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/deform/quality.hpp"
@@ -261,7 +262,7 @@ ArapReferenceResult cached_arap_reference(const std::filesystem::path& dir, cons
   std::error_code ec;
   if (std::filesystem::exists(path, ec)) {
     try {
-      return decode(read_file(path), key, rest.vertex_count(), path);
+      return decode(read_regular_file(path, input_limit::cache), key, rest.vertex_count(), path);
     } catch (const Error& e) {
       log::warn("{}; recomputing it", e.what());
     }

@@ -10,6 +10,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 
 namespace mimic::render {
 namespace {
@@ -97,7 +98,7 @@ void write_png(const std::filesystem::path& path, const Image& image) {
 }
 
 Image read_png(const std::filesystem::path& path) {
-  const std::string bytes = read_file(path);
+  const std::string bytes = read_regular_file(path, input_limit::image);
   if (bytes.size() < 8 || png_sig_cmp(reinterpret_cast<png_const_bytep>(bytes.data()), 0, 8) != 0)
     throw error_at(path.string(), "not a PNG file (bad signature)");
   PngIo io;

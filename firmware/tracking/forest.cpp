@@ -11,6 +11,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 
 namespace mimic::tracking {
 namespace {
@@ -261,7 +262,7 @@ Forest read_forest(const std::filesystem::path& path) {
   if (ec || size > kMaxFileBytes)
     throw error_at(path.string(),
                    fmt::format("larger than {} MB: not a body-part forest", kMaxFileBytes >> 20));
-  const std::string text = read_file(path);
+  const std::string text = read_regular_file(path, input_limit::model);
   return parse_forest(std::as_bytes(std::span(text.data(), text.size())), path.string());
 }
 
