@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <functional>
 #include <limits>
@@ -20,6 +21,7 @@
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/deform/cache_format.hpp"
 
 namespace mimic::deform {
@@ -62,7 +64,7 @@ std::uint64_t source_hash(std::span<const std::byte> mesh_file_bytes, const Bake
 }
 
 std::uint64_t source_hash(const std::filesystem::path& mesh_file, const BakeParams& params) {
-  const std::string bytes = read_file(mesh_file);
+  const std::string bytes = read_regular_file(mesh_file, input_limit::mesh);
   return source_hash(std::as_bytes(std::span(bytes.data(), bytes.size())), params);
 }
 
@@ -184,11 +186,20 @@ namespace {
 
 void map_file(CharacterCache::State& s) {
   Fd fd{open(s.path.c_str(), O_RDONLY | O_CLOEXEC)};
-  if (fd.fd < 0) throw s.fail(fmt::format("cannot open the cache: {}", std::strerror(errno)));
+  if (fd.fd < 0)
+    throw error_at(s.path.string(), fmt::format("cannot open the cache: {}", std::strerror(errno)),
+                   ErrorKind::no_input);
   struct stat st {};
   if (fstat(fd.fd, &st) != 0)
     throw s.fail(fmt::format("cannot stat the cache: {}", std::strerror(errno)));
-  if (!S_ISREG(st.st_mode)) throw s.fail("the cache is not a regular file");
+  if (!S_ISREG(st.st_mode))
+    throw error_at(
+        s.path.string(),
+        fmt::format("is {}, not a regular file (expected a cache)", file_type_name(st.st_mode)),
+        ErrorKind::no_input);
+  if (static_cast<std::uintmax_t>(st.st_size) > input_limit::cache)
+    throw s.fail(
+        fmt::format("{} bytes, more than the {} a cache may have", st.st_size, input_limit::cache));
   if (st.st_size == 0) throw s.fail("truncated cache: the file is empty");
   void* p = mmap(nullptr, static_cast<std::size_t>(st.st_size), PROT_READ,
                  MAP_PRIVATE | MAP_POPULATE, fd.fd, 0);
@@ -265,6 +276,61 @@ void CharacterCache::bind_standard_sections() {
   for (const std::int32_t c : crossed_controls)
     if (c < 0 || c >= s.transforms)
       throw s.fail(fmt::format("section 'crossed.controls': control {} out of range", c));
+  check_values();
+}
+
+namespace {
+
+// The first element of `v` that is not finite, or -1.
+template <typename T>
+std::ptrdiff_t first_not_finite(std::span<const T> v) {
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!std::isfinite(v[i])) return static_cast<std::ptrdiff_t>(i);
+  return -1;
+}
+
+}  // namespace
+
+// Checksums say the bytes are the ones written, not that the writer (or whoever forged the
+// checksums) wrote usable values: a NaN rest position or a row of skin weights that does not sum
+// to one would poison every frame the kiosk renders.
+void CharacterCache::check_values() const {
+  const State& s = *state_;
+  auto finite = [&](std::string_view name, auto values) {
+    const std::ptrdiff_t i = first_not_finite(values);
+    if (i >= 0)
+      throw s.fail(fmt::format("section '{}': element {} is {}, expected a finite number", name, i,
+                               values[static_cast<std::size_t>(i)]));
+  };
+  finite("mesh.V", s.rest);
+  for (std::size_t i = 0; i < s.rest.size(); ++i)
+    if (std::abs(s.rest[i]) > 1e9f)
+      throw s.fail(fmt::format("section 'mesh.V': coordinate {} of vertex {} is {}, beyond 1e9",
+                               i % 3, i / 3, s.rest[i]));
+  finite("skin.weight", s.weight);
+  finite("fields.E", s.fields_E);
+  finite("fields.lambda", section_f64("fields.lambda", s.fields, 1));
+  finite("fields.weights", section_f64("fields.weights", s.fields, 1));
+  finite("fields.iso", section_f64("fields.iso", s.fields, -1));
+  const auto slots = static_cast<std::size_t>(s.slots);
+  for (std::size_t v = 0; v < static_cast<std::size_t>(s.vertices); ++v) {
+    double sum = 0;
+    for (std::size_t k = 0; k < slots; ++k) {
+      const float w = s.weight[v * slots + k];
+      if (w < -1e-6f || w > 1.0f + 1e-6f)
+        throw s.fail(
+            fmt::format("section 'skin.weight': weight {} of vertex {} is {}, expected "
+                        "0 .. 1",
+                        k, v, w));
+      sum += w;
+    }
+    // float weights written from doubles: a few ulps of float per slot.
+    if (std::abs(sum - 1.0) > 1e-4)
+      throw s.fail(
+          fmt::format("section 'skin.weight': the weights of vertex {} sum to {}, "
+                      "expected 1",
+                      v, sum));
+  }
 }
 
 const std::filesystem::path& CharacterCache::path() const {

@@ -124,6 +124,7 @@ class CharacterCache {
  private:
   explicit CharacterCache(std::unique_ptr<State> state);
   void bind_standard_sections();
+  void check_values() const;  // finite arrays, weights in 0 .. 1 summing to 1 per vertex
   std::unique_ptr<State> state_;
 };
 

@@ -9,6 +9,10 @@
 
 #include <cstring>
 #include <filesystem>
+#include <functional>
+#include <limits>
+
+#include <fmt/format.h>
 
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
@@ -244,6 +248,69 @@ TEST(Cache, RefusesMissingStandardSectionsAndBadIndices) {
   broken.skin_index(3, 2) = static_cast<std::uint16_t>(broken.transform_count());
   EXPECT_THAT(f.open_error(standard_sections(f.mesh, broken).serialize(f.info)),
               HasSubstr("section 'skin.index': control"));
+}
+
+// Checksums valid (the writer computes them), values not: the loader refuses what it would use.
+TEST(Cache, RefusesValuesThatAreNotUsableThoughTheChecksumsMatch) {
+  const Fixture f;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  struct Case {
+    const char* what;
+    std::function<void(mimic::geometry::TriMesh&, ReducedSpace&)> spoil;
+  };
+  const std::vector<Case> cases = {
+      {"section 'mesh.V': element 4 is nan",
+       [&](auto& m, auto&) { m.V(1, 1) = static_cast<double>(nan); }},
+      {"section 'mesh.V': element 6 is inf",
+       [&](auto& m, auto&) { m.V(2, 0) = static_cast<double>(inf); }},
+      {"section 'mesh.V': coordinate 2 of vertex 0 is", [&](auto& m, auto&) { m.V(0, 2) = 1e20; }},
+      {"section 'skin.weight': element", [&](auto&, auto& s) { s.skin_weight(5, 0) = nan; }},
+      {"section 'skin.weight': weight 1 of vertex 7 is -0.5",
+       [&](auto&, auto& s) { s.skin_weight(7, 1) = -0.5f; }},
+      {"section 'skin.weight': the weights of vertex 9 sum to",
+       [&](auto&, auto& s) { s.skin_weight(9, 0) += 0.25f; }},
+  };
+  for (const Case& c : cases) {
+    mimic::geometry::TriMesh mesh = f.mesh;
+    ReducedSpace space = f.space;
+    c.spoil(mesh, space);
+    EXPECT_THAT(f.open_error(standard_sections(mesh, space).serialize(f.info)), HasSubstr(c.what));
+  }
+  // The fields and their values too.
+  for (const char* name : {"fields.E", "fields.lambda", "fields.weights", "fields.iso"}) {
+    const std::vector<std::byte> bytes = standard_sections(f.mesh, f.space).serialize(f.info);
+    const CharacterCache good = CharacterCache::open(f.write("good.mimic", bytes));
+    // Rebuild the section with a NaN through the writer so that its checksum matches.
+    CacheWriter spoiled;
+    for (const SectionView& s : good.sections()) {
+      if (s.type == ElementType::f64) {
+        std::vector<double> d(s.bytes / 8);
+        std::memcpy(d.data(), s.data, s.bytes);
+        if (s.name == name && !d.empty()) d.back() = std::numeric_limits<double>::quiet_NaN();
+        spoiled.add(std::string(s.name), std::span<const double>(d), s.rows, s.cols);
+      } else if (s.type == ElementType::f32) {
+        std::vector<float> d(s.bytes / 4);
+        std::memcpy(d.data(), s.data, s.bytes);
+        if (s.name == name && !d.empty()) d.back() = nan;
+        spoiled.add(std::string(s.name), std::span<const float>(d), s.rows, s.cols);
+      } else if (s.type == ElementType::i32) {
+        std::vector<std::int32_t> d(s.bytes / 4);
+        std::memcpy(d.data(), s.data, s.bytes);
+        spoiled.add(std::string(s.name), std::span<const std::int32_t>(d), s.rows, s.cols);
+      } else if (s.type == ElementType::u16) {
+        std::vector<std::uint16_t> d(s.bytes / 2);
+        std::memcpy(d.data(), s.data, s.bytes);
+        spoiled.add(std::string(s.name), std::span<const std::uint16_t>(d), s.rows, s.cols);
+      } else {
+        std::vector<std::uint8_t> d(s.bytes);
+        std::memcpy(d.data(), s.data, s.bytes);
+        spoiled.add(std::string(s.name), std::span<const std::uint8_t>(d), s.rows, s.cols);
+      }
+    }
+    EXPECT_THAT(f.open_error(spoiled.serialize(f.info)),
+                HasSubstr(fmt::format("section '{}': element", name)));
+  }
 }
 
 TEST(CacheWriter, RefusesBadSections) {
