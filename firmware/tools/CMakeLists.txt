@@ -10,7 +10,7 @@ foreach(name IN LISTS MIMIC_COMMANDS)
 endforeach()
 file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/commands.inc CONTENT "${command_list}")
 
-add_executable(mimic main.cpp ${command_sources} support_canvas.cpp)
+add_executable(mimic main.cpp ${command_sources} cli_policy.cpp support_canvas.cpp)
 target_include_directories(mimic PRIVATE ${CMAKE_CURRENT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 # What the commands use: bake (deform_bake, import), bench (deform_quality), check (config, the
 # cache loader), mesh (import), record (capture, the Kinect adapter), render (scene, the offscreen

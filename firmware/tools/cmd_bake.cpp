@@ -13,6 +13,7 @@
 #include "firmware/core/log.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/geometry/import.hpp"
+#include "firmware/tools/cli_policy.hpp"
 
 namespace mimic::tools {
 namespace {
@@ -75,7 +76,7 @@ void run_bake(const BakeArgs& a) {
                           [&](const std::string& phase) { progress.phase(phase); });
   } catch (const Error& e) {
     progress.done();
-    throw error_at(a.mesh, e.what());
+    throw error_at(a.mesh, e.what(), e.kind());
   }
   progress.done();
   const double total_s =
@@ -94,10 +95,8 @@ void run_bake(const BakeArgs& a) {
 void register_bake(CLI::App& app) {
   auto args = std::make_shared<BakeArgs>();
   CLI::App* cmd = app.add_subcommand("bake", "Bake a character mesh into a deformation cache");
-  cmd->add_option("mesh", args->mesh, "Mesh file (OBJ, PLY, OFF, STL, glTF/GLB, FBX)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->output, "Cache file to write")->required();
+  cmd->add_option("mesh", args->mesh, "Mesh file (OBJ, PLY, OFF, STL, glTF/GLB, FBX)")->required();
+  output_file(cmd->add_option("-o,--output", args->output, "Cache file to write"))->required();
   cmd->add_option("--fields", args->fields, "Eigenfields kept (the constant one dropped)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--isolines", args->isolines, "Isovalues per field")->check(CLI::Range(1, 200));

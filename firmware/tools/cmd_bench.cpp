@@ -19,6 +19,7 @@
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/solver.hpp"
 #include "firmware/deform/solver_quality.hpp"
+#include "firmware/tools/cli_policy.hpp"
 #include "firmware/tools/support_solver.hpp"
 
 namespace mimic::tools {
@@ -123,7 +124,8 @@ void register_bench_deform(CLI::App& bench) {
       ->transform(CLI::CheckedTransformer(solver_kind_names()));
   cmd->add_option("--handles", args->handles, "Number of automatic handles")
       ->check(CLI::Range(1, 64));
-  cmd->add_option("--frames", args->frames, "Frames along the scripted path");
+  cmd->add_option("--frames", args->frames, "Frames along the scripted path")
+      ->check(CLI::Range(1, 100000));
   cmd->add_option("--iterations", args->iterations,
                   "Solver iterations a frame (default: the solver's, paper 8, arap 16)")
       ->check(CLI::Range(1, 1000));

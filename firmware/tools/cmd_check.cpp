@@ -17,6 +17,7 @@
 #include "firmware/config/config.hpp"
 #include "firmware/config/validate.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/deform/cache.hpp"
 
 namespace mimic::tools {
@@ -117,6 +118,9 @@ int check_preset_file(const CheckArgs& args, const config::LoadOptions& options,
 }
 
 void run_check(const CheckArgs& args) {
+  // The file named on the command line first: missing, special or huge is not a config problem
+  // to list but an input that is not there (exit 66; 65 when too large).
+  check_input_file(args.config, input_limit::config);
   const auto options = config::default_load_options();
   config::Diagnostics diag;
   int characters = 0, presets = 0;

@@ -12,6 +12,7 @@
 #include "firmware/geometry/import.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "firmware/geometry/subdivide.hpp"
+#include "firmware/tools/cli_policy.hpp"
 
 namespace mimic::tools {
 namespace {
@@ -61,12 +62,12 @@ void register_mesh(CLI::App& app) {
   check->callback([args] { run_check(*args); });
   CLI::App* sub = cmd->add_subcommand("subdivide", "Loop-subdivide a mesh and write it as OFF");
   sub->add_option("mesh", args->input, "Mesh file")->required();
-  sub->add_option("-o,--output", args->output, "OFF file to write")->required();
+  output_file(sub->add_option("-o,--output", args->output, "OFF file to write"))->required();
   sub->add_option("--steps", args->steps, "Subdivision steps")->check(CLI::Range(1, 4));
   sub->callback([args] { run_subdivide(*args); });
   CLI::App* convert = cmd->add_subcommand("convert", "Import a mesh and write it as OFF");
   convert->add_option("mesh", args->input, "Mesh file (what assimp reads)")->required();
-  convert->add_option("-o,--output", args->output, "OFF file to write")->required();
+  output_file(convert->add_option("-o,--output", args->output, "OFF file to write"))->required();
   convert->add_flag("--parts", args->parts,
                     "Allow separate parts (eyes, teeth: a body for the simulator, not a bake)");
   convert->callback([args] { run_convert(*args); });

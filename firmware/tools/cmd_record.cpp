@@ -7,6 +7,7 @@
 
 #include "firmware/capture/record.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/tools/cli_policy.hpp"
 #include "platform/kinect/kinect_source.hpp"
 
 namespace mimic::tools {
@@ -49,7 +50,8 @@ void register_record(CLI::App& app) {
   auto args = std::make_shared<RecordArgs>();
   CLI::App* cmd =
       app.add_subcommand("record", "Record the Kinect's depth stream as a fakenect dump");
-  cmd->add_option("DIR", args->dir, "Output folder (INDEX.txt, d-*.pgm, a-*.dump, r-*.ppm)")
+  output_dir(
+      cmd->add_option("DIR", args->dir, "Output folder (INDEX.txt, d-*.pgm, a-*.dump, r-*.ppm)"))
       ->required();
   cmd->add_option("--frames", args->frames,
                   "Stop after N depth frames (default: until Ctrl-C or the device is lost)");

@@ -40,6 +40,7 @@
 #include "firmware/scene/scene.hpp"
 #include "firmware/simulate/scene.hpp"
 #include "firmware/simulate/truth_csv.hpp"
+#include "firmware/tools/cli_policy.hpp"
 #include "firmware/tools/support_solver.hpp"
 #include "firmware/tracking/tracker.hpp"
 #include "platform/display/offscreen_surface.hpp"
@@ -254,7 +255,8 @@ void register_render(CLI::App& app) {
       ->check(CLI::ExistingDirectory)
       ->excludes("--truth");
   cmd->add_option("--size", args->size, "Frame size WIDTHxHEIGHT (default 1280x720)");
-  cmd->add_option("-o,--output", args->output, "frame.png, or DIR/ for one PNG per frame")
+  output_file_or_dir(
+      cmd->add_option("-o,--output", args->output, "frame.png, or DIR/ for one PNG per frame"))
       ->required();
   cmd->add_option("--solver", args->solver,
                   "Reduced solver: arap (default; beats paper on every measured pose) or paper")

@@ -17,6 +17,7 @@
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/core/skeleton.hpp"
+#include "firmware/tools/cli_policy.hpp"
 #include "firmware/tools/support_canvas.hpp"
 
 namespace mimic::tools {
@@ -257,7 +258,7 @@ void register_sheet(CLI::App& app) {
       "sheet", "Draw a preset's mapping (handles, joints, axis masks, scales) as a PNG");
   cmd->add_option("character", opts->character, "Character file (TOML)")->required();
   cmd->add_option("-p,--preset", opts->preset, "Preset name (or a preset .toml file)")->required();
-  cmd->add_option("-o,--output", opts->output, "Output PNG")->capture_default_str();
+  output_file(cmd->add_option("-o,--output", opts->output, "Output PNG"))->capture_default_str();
   cmd->add_option("--width", opts->width, "Image width")->check(CLI::Range(400, 8192));
   cmd->add_option("--height", opts->height, "Image height")->check(CLI::Range(300, 8192));
   cmd->callback([opts] { run_sheet(*opts); });

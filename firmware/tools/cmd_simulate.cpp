@@ -20,6 +20,7 @@
 #include "firmware/simulate/preview.hpp"
 #include "firmware/simulate/scenarios.hpp"
 #include "firmware/simulate/split.hpp"
+#include "firmware/tools/cli_policy.hpp"
 
 namespace mimic::tools {
 namespace {
@@ -224,7 +225,8 @@ void register_simulate(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Simulate a Kinect v1 recording of people (scenarios, clips, sampled poses)");
   a->cmd = cmd;
-  cmd->add_option("--out", a->out, "Output folder: INDEX.txt, d-*.pgm, a-*.dump, truth.csv")
+  output_dir(
+      cmd->add_option("--out", a->out, "Output folder: INDEX.txt, d-*.pgm, a-*.dump, truth.csv"))
       ->required();
   cmd->add_option("--scenario", a->scenario, "What a kiosk sees (listed below)");
   cmd->add_option("--split", a->split,
@@ -246,7 +248,8 @@ void register_simulate(CLI::App& app) {
       "Body surface (OFF); default: $MIMIC_BODY_MESH, else man.off of the build's samples");
   cmd->add_option("--passer-body", a->passer_body, "Other people's body (default: --body)");
   cmd->add_option("--person", a->people, "Another person: key=value,... (below); repeatable");
-  cmd->add_option("--frames", a->frames, "Frames at 30 Hz (default: the scenario's or the clip's)");
+  cmd->add_option("--frames", a->frames, "Frames at 30 Hz (default: the scenario's or the clip's)")
+      ->check(CLI::Range(0, simulate::kMaxSimulatedFrames));
   cmd->add_option("--height", a->height, "The visitor's height, metres (1.2 .. 2.0)");
   cmd->add_option("--girth", a->girth, "The visitor's girth factor (0.8 .. 1.2)");
   cmd->add_option("--distance", a->distance, "Where the visitor stands, metres from the sensor");
@@ -260,9 +263,10 @@ void register_simulate(CLI::App& app) {
   cmd->add_flag("--clutter", a->clutter, "Boxes, a chair and a wall behind (scenarios: default)");
   cmd->add_flag("--no-clutter", a->no_clutter, "An empty room (floor only)");
   cmd->add_flag("--exact", a->exact, "Exact depth: no sensor noise or holes, range and steps only");
-  cmd->add_option("--preview", a->preview,
-                  "Also write pictures into this folder: depth with labels and truth, body-part "
-                  "labels, a contact sheet");
+  output_dir(cmd->add_option(
+      "--preview", a->preview,
+      "Also write pictures into this folder: depth with labels and truth, body-part "
+      "labels, a contact sheet"));
   cmd->add_option("--preview-frames", a->preview_frames, "How many frames to picture (default 12)");
   cmd->add_flag("--force", a->force, "Replace a dump already in --out");
   cmd->footer(scenario_help());

@@ -20,6 +20,7 @@
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/render/png.hpp"
+#include "firmware/tools/cli_policy.hpp"
 #include "firmware/tracking/overlay.hpp"
 #include "firmware/tracking/track_metrics.hpp"
 #include "firmware/tracking/tracker.hpp"
@@ -218,11 +219,12 @@ void register_track(CLI::App& app) {
   cmd->add_option("DIR", a->dir, "The fakenect dump (INDEX.txt, d-*.pgm, a-*.dump)")->required();
   cmd->add_option("--truth", a->truth,
                   "truth.csv of `mimic simulate`: adds mpjpe_mm, pck_10cm and per_joint");
-  cmd->add_option("--out", a->out, "Write the fitted joints, one row a frame (CSV)");
-  cmd->add_option("--overlay", a->overlay,
-                  "Folder for one overlay PNG a frame and sheet.png (a dozen of them)");
+  output_file(cmd->add_option("--out", a->out, "Write the fitted joints, one row a frame (CSV)"));
+  output_dir(cmd->add_option("--overlay", a->overlay,
+                             "Folder for one overlay PNG a frame and sheet.png (a dozen of them)"));
   cmd->add_flag("--json", a->json, "Print the measures as one JSON object");
-  cmd->add_option("--frames", a->frames, "Stop after N depth frames (default: all)");
+  cmd->add_option("--frames", a->frames, "Stop after N depth frames (default: all)")
+      ->check(CLI::Range(0, 10000000));
   cmd->add_option("--model", a->model,
                   "The body-part forest of --detector forest (`mimic train`; default: "
                   "$MIMIC_TRACKING_MODEL, else the installed one)");

@@ -12,6 +12,7 @@
 #include "firmware/core/error.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/simulate/split.hpp"
+#include "firmware/tools/cli_policy.hpp"
 #include "firmware/tracking/forest_training.hpp"
 #include "firmware/tracking/training_plan.hpp"
 #include "firmware/tracking/training_set.hpp"
@@ -57,9 +58,9 @@ void register_train(CLI::App& app) {
   auto a = std::make_shared<TrainArgs>();
   CLI::App* cmd =
       app.add_subcommand("train", "Train the tracker's body-part forest from simulated recordings");
-  cmd->add_option("-o,--output", a->out,
-                  "The model file to write (e.g. "
-                  "configs/tracking/body_parts.forest)")
+  output_file(cmd->add_option("-o,--output", a->out,
+                              "The model file to write (e.g. "
+                              "configs/tracking/body_parts.forest)"))
       ->required();
   cmd->add_option("--meshes", a->meshes,
                   "Folder of the split's bodies (man.off, human-blend.off); default: the build's "

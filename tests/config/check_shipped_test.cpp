@@ -26,7 +26,7 @@ TEST(CheckShippedConfigs, AllWellOnceBaked) {
     SCOPED_TRACE(name);
     const fs::path character = configs / "characters" / (std::string(name) + ".toml");
     auto r = run_mimic("check " + quoted(character), env);
-    EXPECT_EQ(r.status, 1) << "no cache yet: " << r.output;
+    EXPECT_EQ(r.status, 65) << "no cache yet: " << r.output;  // EX_DATAERR
     EXPECT_NE(r.output.find("does not exist (expected a baked cache"), std::string::npos);
     r = run_mimic(fmt::format("bake {} -o {}",
                               quoted(samples / "meshes" / (std::string(name) + ".off")),

@@ -61,7 +61,7 @@ TEST_F(CheckTool, AllWellExitsZero) {
 
 TEST_F(CheckTool, MissingCache) {
   const auto r = check("blob.toml");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 65) << r.output;  // EX_DATAERR: problems found
   EXPECT_NE(r.output.find(at("blob.toml", 3, 9) + "cache " + (dir_ / "blob.cache").string() +
                           " does not exist (expected a baked cache: run `mimic bake"),
             std::string::npos)
@@ -74,7 +74,7 @@ TEST_F(CheckTool, StaleCache) {
   ASSERT_EQ(check("blob.toml").status, 0);
   geometry::write_off(dir_ / "blob.off", ellipsoid(3, 3, 1.1, 1));  // the mesh changed since
   const auto r = check("blob.toml");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 65) << r.output;  // EX_DATAERR: problems found
   EXPECT_NE(r.output.find(at("blob.toml", 3, 9) + "cache unusable: "), std::string::npos)
       << r.output;
   EXPECT_NE(r.output.find("stale cache"), std::string::npos) << r.output;
@@ -85,7 +85,7 @@ TEST_F(CheckTool, CorruptCache) {
              "not a cache at all, but long enough to hold a header ..........."
              "................................................................");
   const auto r = check("blob.toml");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 65) << r.output;  // EX_DATAERR: problems found
   EXPECT_NE(r.output.find(at("blob.toml", 3, 9) + "cache unusable: "), std::string::npos)
       << r.output;
 }
@@ -99,7 +99,7 @@ TEST_F(CheckTool, EveryProblemIsReported) {
                                   "[[map]]\nhandle = \"near_plus\"\n"
                                   "joint = \"Hand\"\n[filter]\nbeta = 2\n");
   const auto r = check("blob.toml");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 65) << r.output;  // EX_DATAERR: problems found
   EXPECT_NE(r.output.find(at("p.toml", 11, 9) + "'joint': \"Hand\" is not a Kinect joint"),
             std::string::npos)
       << r.output;
@@ -116,7 +116,7 @@ TEST_F(CheckTool, PresetNobodyLists) {
   bake();
   write_text(dir_ / "other" / "q.toml", kPreset);
   auto r = check("other/q.toml");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 65) << r.output;  // EX_DATAERR: problems found
   EXPECT_NE(
       r.output.find((dir_ / "other" / "q.toml").string() + ": no character file lists this preset"),
       std::string::npos)
@@ -131,7 +131,7 @@ TEST_F(CheckTool, UnreadableConfig) {
   EXPECT_NE(r.status, 0) << r.output;
   write_text(dir_ / "broken.toml", "name = \"x\"\n[[character]\n");
   r = check("broken.toml");
-  EXPECT_EQ(r.status, 1) << r.output;
+  EXPECT_EQ(r.status, 65) << r.output;  // EX_DATAERR: problems found
   EXPECT_NE(r.output.find((dir_ / "broken.toml").string() + ":2:"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("TOML syntax error"), std::string::npos) << r.output;
 }
