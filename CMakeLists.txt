@@ -16,6 +16,7 @@ option(MIMIC_SANITIZE_THREAD "Build with ThreadSanitizer (the threaded tests: la
 option(MIMIC_HOST_TOOLS "Build host-only parts (assimp import, the mimic tool)" ON)
 option(MIMIC_BUILD_TESTS "Build tests" ON)
 option(MIMIC_BUILD_BENCHMARKS "Build Google Benchmark suites" ON)
+option(MIMIC_FUZZ "Build the libFuzzer targets (tests/fuzz, tests/fuzz/run; clang, with MIMIC_SANITIZE)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/toolchains/cmake)
 include(MimicOptions)
@@ -33,6 +34,9 @@ include(MimicInstall)  # before the tests: tests/package installs the .deb it ma
 if(MIMIC_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(MIMIC_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 
 mimic_require_warnings()
