@@ -4,6 +4,7 @@
 
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/geometry/mesh_check.hpp"
 #include "firmware/geometry/mesh_clean.hpp"
 #include "firmware/geometry/mesh_io.hpp"
@@ -22,10 +23,10 @@ CharacterCheck check_character(const Character& character, Diagnostics& diag) {
   if (character.mesh.empty()) return out;  // the reader already said so
   if (!std::filesystem::is_regular_file(character.mesh, ec)) {
     diag.error(character.mesh_where,
-               fmt::format("mesh file {} does not exist (expected an OFF file; ${{MIMIC_SAMPLES}} "
+               fmt::format("mesh file {} {} (expected an OFF file; ${{MIMIC_SAMPLES}} "
                            "is the sample data: run the build's sample fetch or set "
                            "MIMIC_SAMPLES)",
-                           character.mesh.string()));
+                           character.mesh.string(), what_is(character.mesh)));
   } else {
     try {
       out.mesh = read_rest_mesh(character.mesh);
@@ -45,7 +46,8 @@ CharacterCheck check_character(const Character& character, Diagnostics& diag) {
   for (std::size_t i = 0; i < character.presets.size(); ++i)
     if (!std::filesystem::is_regular_file(character.presets[i], ec))
       diag.error(i < character.preset_wheres.size() ? character.preset_wheres[i] : character.where,
-                 fmt::format("preset file {} does not exist", character.presets[i].string()));
+                 fmt::format("preset file {} {} (expected a TOML file)",
+                             character.presets[i].string(), what_is(character.presets[i])));
   if (out.mesh) {
     if (out.mesh->vertex_count() == 0) {
       diag.error(character.mesh_where, "the mesh has no vertex (expected a triangle mesh)");
@@ -82,9 +84,9 @@ void check_kinect(const Kinect& kinect, Diagnostics& diag) {
   std::error_code ec;
   if (!std::filesystem::is_directory(kinect.replay, ec))
     diag.error(kinect.replay_where,
-               fmt::format("replay folder {} does not exist (expected a fakenect dump folder, as "
+               fmt::format("replay folder {} {} (expected a fakenect dump folder, as "
                            "`mimic record` writes)",
-                           kinect.replay.string()));
+                           kinect.replay.string(), what_is(kinect.replay)));
   else if (!std::filesystem::is_regular_file(kinect.replay / "INDEX.txt", ec))
     diag.error(kinect.replay_where,
                fmt::format("replay folder {} has no INDEX.txt (expected a fakenect dump folder, "

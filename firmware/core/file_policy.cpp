@@ -81,6 +81,14 @@ const char* file_type_name(unsigned mode) {
   }
 }
 
+std::string what_is(const fs::path& path) {
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0)
+    return errno == ENOENT || errno == ENOTDIR ? "does not exist"
+                                               : "cannot be read (" + errno_text(errno) + ")";
+  return std::string("is ") + file_type_name(st.st_mode);
+}
+
 std::uintmax_t check_input_file(const fs::path& path, std::uintmax_t max_bytes) {
   struct stat st {};
   if (::stat(path.c_str(), &st) != 0)

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <span>
+#include <string>
 
 namespace mimic {
 
@@ -27,6 +28,10 @@ inline constexpr std::uintmax_t any = std::uintmax_t{4} << 30;          // read_
 
 // "a directory", "a FIFO", "a character device", ... for a stat() mode (messages).
 const char* file_type_name(unsigned mode);
+
+// What a path is, for messages: "does not exist", "is a directory", "is a character device",
+// "is a regular file", ... (following symbolic links).
+std::string what_is(const std::filesystem::path& path);
 
 // Checks that `path` is a regular file (following symbolic links) of at most max_bytes and
 // returns its size: for inputs a library opens itself (assimp). Throws mimic::Error naming the

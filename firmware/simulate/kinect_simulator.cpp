@@ -364,12 +364,14 @@ int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int
 std::filesystem::path find_body_mesh(const std::string& given) {
   namespace fs = std::filesystem;
   if (!given.empty()) {
-    if (!fs::is_regular_file(given)) throw error_at("--body", given + ": no such file");
+    if (!fs::is_regular_file(given))
+      throw error_at("--body", given + ": " + what_is(given), ErrorKind::no_input);
     return given;
   }
   if (const char* env = std::getenv("MIMIC_BODY_MESH"); env && *env) {
     if (!fs::is_regular_file(env))
-      throw error_at("MIMIC_BODY_MESH", std::string(env) + ": no such file");
+      throw error_at("MIMIC_BODY_MESH", std::string(env) + ": " + what_is(env),
+                     ErrorKind::no_input);
     return env;
   }
   std::error_code ec;

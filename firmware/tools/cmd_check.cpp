@@ -30,9 +30,8 @@ void check_cache(const config::Character& c, const config::CharacterCheck& check
   std::error_code ec;
   const std::string bake = fmt::format("mimic bake {} -o {}", c.mesh.string(), c.cache.string());
   if (!std::filesystem::is_regular_file(c.cache, ec)) {
-    diag.error(c.cache_where, fmt::format("cache {} does not exist (expected a baked cache: run "
-                                          "`{}`)",
-                                          c.cache.string(), bake));
+    diag.error(c.cache_where, fmt::format("cache {} {} (expected a baked cache: run `{}`)",
+                                          c.cache.string(), what_is(c.cache), bake));
     return;
   }
   if (!checked.mesh) return;  // the mesh problem is reported already; freshness needs the mesh

@@ -564,7 +564,8 @@ TEST_F(ValidationErrors, MeshNotBakeable) {
 
 TEST_F(ValidationErrors, PresetFileMissing) {
   EXPECT_EQ(check(std::string("presets = [\"p.toml\"]\n") + kHandle),
-            fmt::format("4:12: preset file {} does not exist", (dir_ / "p.toml").string()));
+            fmt::format("4:12: preset file {} does not exist (expected a TOML file)",
+                        (dir_ / "p.toml").string()));
 }
 
 TEST_F(ValidationErrors, RegionSelectsNothing) {
@@ -642,7 +643,17 @@ TEST_F(ValidationErrors, ReplayFolder) {
             fmt::format("5:10: replay folder {} has no INDEX.txt (expected a fakenect dump folder, "
                         "as `mimic record` writes)",
                         (dir_ / "dump").string()));
+  // The dump itself is validated as the replay will read it: every listed file present and whole.
   test::write_text(dir_ / "dump" / "INDEX.txt", "");
+  EXPECT_NE(check_appliance_text(head + "replay = \"dump\"\n").find("lists no depth"),
+            std::string::npos);
+  const std::string frame = "d-1700000000.000000-1000000.pgm";
+  test::write_text(dir_ / "dump" / "INDEX.txt", frame + "\n");
+  EXPECT_NE(check_appliance_text(head + "replay = \"dump\"\n").find("which is missing"),
+            std::string::npos);
+  test::write_text(dir_ / "dump" / frame, "P5 640 480 65535\n" + std::string(100, '\0'));
+  EXPECT_NE(check_appliance_text(head + "replay = \"dump\"\n").find(frame), std::string::npos);
+  test::write_text(dir_ / "dump" / frame, "P5 640 480 65535\n" + std::string(640 * 480 * 2, '\0'));
   EXPECT_EQ(check_appliance_text(head + "replay = \"dump\"\n"), "");
   EXPECT_EQ(check_appliance_text("[[character]]\nfile = \"blob.toml\"\n[kinect]\n"
                                  "replay = \"nowhere\"\n"),

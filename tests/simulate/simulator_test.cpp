@@ -323,7 +323,7 @@ TEST(Simulator, FindsTheBodyMeshOrSaysWhereItLooked) {
   EXPECT_EQ(find_body_mesh(test::man_path().string()), test::man_path());
   EXPECT_THAT(
       [] { find_body_mesh("/nonexistent/body.off"); },
-      ::testing::ThrowsMessage<Error>(HasSubstr("--body: /nonexistent/body.off: no such file")));
+      ::testing::ThrowsMessage<Error>(HasSubstr("--body: /nonexistent/body.off: does not exist")));
   // The default is the build's samples (this test runs in that build).
   ::unsetenv("MIMIC_BODY_MESH");
   EXPECT_TRUE(fs::equivalent(find_body_mesh(""), test::man_path()));
