@@ -10,6 +10,7 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/json.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/geometry/import.hpp"
@@ -49,12 +50,18 @@ class Progress {
 };
 
 std::string report_json(const deform::BakeReport& r, double import_s, double total_s) {
-  std::string phases = fmt::format("\"import\": {:.4f}", import_s);
-  for (const auto& p : r.phases) phases += fmt::format(", \"{}\": {:.4f}", p.name, p.seconds);
-  return fmt::format(
-      "{{\"bake_s\": {:.4f}, \"phases\": {{{}}}, \"vertices\": {}, \"triangles\": {}, "
-      "\"controls\": {}, \"crossed_triangles\": {}, \"cache_bytes\": {}}}",
-      total_s, phases, r.vertices, r.faces, r.transforms, r.crossed_triangles, r.cache_bytes);
+  JsonObject phases;
+  phases.number("import", import_s, 4);
+  for (const auto& p : r.phases) phases.number(p.name, p.seconds, 4);
+  return JsonObject()
+      .number("bake_s", total_s, 4)
+      .raw("phases", phases.str())
+      .integer("vertices", r.vertices)
+      .integer("triangles", r.faces)
+      .integer("controls", r.transforms)
+      .integer("crossed_triangles", r.crossed_triangles)
+      .integer("cache_bytes", static_cast<long long>(r.cache_bytes))
+      .str();
 }
 
 void run_bake(const BakeArgs& a) {

@@ -15,6 +15,7 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/json.hpp"
 #include "firmware/deform/cache.hpp"
 #include "firmware/deform/handles.hpp"
 #include "firmware/deform/solver.hpp"
@@ -67,33 +68,41 @@ void run_deform_bench(const DeformBenchArgs& a) {
   const deform::PoseQuality worst = deform::worst_pose(run.poses);
 
   if (a.json) {
-    std::string poses;
-    for (const auto& p : run.poses) {
-      poses += fmt::format(
-          "{}{{\"pose\": \"{}\", \"arap_energy_ratio\": {:.4f}, \"handle_residual\": {:.6f}, "
-          "\"rms_to_arap\": {:.6f}, \"folded_fraction\": {:.6f}, \"reference_iterations\": {}, "
-          "\"reference_converged\": {}}}",
-          poses.empty() ? "" : ", ", p.pose, p.arap_energy_ratio, p.handle_residual, p.rms_to_arap,
-          p.folded_fraction, p.reference_iterations, p.reference_converged);
-    }
+    JsonArray poses;
+    for (const auto& p : run.poses)
+      poses.raw(JsonObject()
+                    .string("pose", p.pose)
+                    .number("arap_energy_ratio", p.arap_energy_ratio, 4)
+                    .number("handle_residual", p.handle_residual, 6)
+                    .number("rms_to_arap", p.rms_to_arap, 6)
+                    .number("folded_fraction", p.folded_fraction, 6)
+                    .integer("reference_iterations", p.reference_iterations)
+                    .boolean("reference_converged", p.reference_converged)
+                    .str());
     // Without quality (--skip-quality) the quality keys are null.
-    auto figure = [&](double x, int digits) {
-      return a.skip_quality ? std::string("null") : fmt::format("{:.{}f}", x, digits);
-    };
-    std::printf(
-        "{\"solver\": \"%s\", \"vertices\": %d, \"triangles\": %d, \"transforms\": %d, "
-        "\"crossed_triangles\": %d, \"handles\": %d, \"frames\": %d, \"iterations\": %d, "
-        "\"load_ms\": %.3f, \"precompute_handles_ms\": %.3f, \"solve_ms_median\": %.4f, "
-        "\"solve_ms_p99\": %.4f, \"reconstruct_ms_median\": %.4f, \"arap_energy_ratio\": %s, "
-        "\"handle_residual\": %s, \"rms_to_arap\": %s, \"folded_fraction\": %s, "
-        "\"poses\": [%s]}\n",
-        std::string(deform::solver_name(a.solver)).c_str(), cache.vertex_count(),
-        cache.face_count(), cache.transform_count(), cache.crossed_count(), a.handles, a.frames,
-        solver_options.iterations, load_ms, run.precompute_handles_ms,
-        percentile(run.solve_ms, 0.5), percentile(run.solve_ms, 0.99),
-        percentile(run.reconstruct_ms, 0.5), figure(worst.arap_energy_ratio, 4).c_str(),
-        figure(worst.handle_residual, 6).c_str(), figure(worst.rms_to_arap, 6).c_str(),
-        figure(worst.folded_fraction, 6).c_str(), poses.c_str());
+    auto figure = [&](double x) { return a.skip_quality ? std::nullopt : std::optional(x); };
+    const std::string json =
+        JsonObject()
+            .string("solver", deform::solver_name(a.solver))
+            .integer("vertices", cache.vertex_count())
+            .integer("triangles", cache.face_count())
+            .integer("transforms", cache.transform_count())
+            .integer("crossed_triangles", cache.crossed_count())
+            .integer("handles", a.handles)
+            .integer("frames", a.frames)
+            .integer("iterations", solver_options.iterations)
+            .number("load_ms", load_ms, 3)
+            .number("precompute_handles_ms", run.precompute_handles_ms, 3)
+            .number("solve_ms_median", percentile(run.solve_ms, 0.5), 4)
+            .number("solve_ms_p99", percentile(run.solve_ms, 0.99), 4)
+            .number("reconstruct_ms_median", percentile(run.reconstruct_ms, 0.5), 4)
+            .number("arap_energy_ratio", figure(worst.arap_energy_ratio), 4)
+            .number("handle_residual", figure(worst.handle_residual), 6)
+            .number("rms_to_arap", figure(worst.rms_to_arap), 6)
+            .number("folded_fraction", figure(worst.folded_fraction), 6)
+            .raw("poses", poses.str())
+            .str();
+    std::printf("%s\n", json.c_str());
     return;
   }
   std::printf("%s: solver %s, %d vertices, %d triangles, %d transforms, %d crossed triangles\n",

@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/json.hpp"
 #include "firmware/render/frame_check.hpp"
 #include "firmware/render/image_compare.hpp"
 #include "firmware/render/png.hpp"
@@ -84,12 +85,20 @@ void run_frames(const FramesArgs& a) {
   std::sort(sorted.begin(), sorted.end());
   const int pairs = static_cast<int>(files.size()) - 1;
   if (a.json) {
-    std::printf(
-        "{\"frames\": %zu, \"size\": [%d, %d], \"coverage_min\": %.5f, \"coverage_median\": %.5f, "
-        "\"coverage_max\": %.5f, \"frames_without_character\": %zu, \"frames_touching_edge\": %d, "
-        "\"moving_pairs\": %d, \"pairs\": %d, \"largest_change_from_first\": %.5f}\n",
-        files.size(), first.width, first.height, sorted.front(), sorted[sorted.size() / 2],
-        sorted.back(), empty.size(), touching, moving, pairs, largest_change);
+    const std::string json =
+        JsonObject()
+            .integer("frames", static_cast<long long>(files.size()))
+            .raw("size", JsonArray().integer(first.width).integer(first.height).str())
+            .number("coverage_min", sorted.front(), 5)
+            .number("coverage_median", sorted[sorted.size() / 2], 5)
+            .number("coverage_max", sorted.back(), 5)
+            .integer("frames_without_character", static_cast<long long>(empty.size()))
+            .integer("frames_touching_edge", touching)
+            .integer("moving_pairs", moving)
+            .integer("pairs", pairs)
+            .number("largest_change_from_first", largest_change, 5)
+            .str();
+    std::printf("%s\n", json.c_str());
   } else {
     std::printf("%s: %zu frames %dx%d\n", a.dir.c_str(), files.size(), first.width, first.height);
     std::printf(

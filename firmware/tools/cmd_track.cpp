@@ -18,6 +18,7 @@
 #include "firmware/capture/dump_source.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/json.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/render/png.hpp"
 #include "firmware/tools/cli_policy.hpp"
@@ -40,43 +41,35 @@ struct TrackArgs {
   std::string model, detector = "extremities";
 };
 
-std::string json_number(std::optional<double> v, int decimals = 4) {
-  if (!v || !std::isfinite(*v)) return "null";
-  return fmt::format("{:.{}f}", *v, decimals);
-}
-
 std::string report_json(const tracking::TrackReport& r, int damaged) {
-  std::string s = "{";
-  s += fmt::format("\"frames\": {}, \"damaged_frames\": {}", r.frames, damaged);
-  s += fmt::format(", \"frame_ms_median\": {}", json_number(r.frame_ms_median, 3));
-  s += fmt::format(", \"frame_ms_p99\": {}", json_number(r.frame_ms_p99, 3));
-  s += fmt::format(", \"tracked_fraction\": {}", json_number(r.tracked_fraction));
-  s += fmt::format(", \"acquire_frames\": {}",
-                   r.acquire_frames ? fmt::format("{}", *r.acquire_frames) : "null");
-  s += fmt::format(", \"bone_length_cv\": {}", json_number(r.bone_length_cv));
-  s += fmt::format(", \"max_jump_mm\": {}", json_number(r.max_jump_mm, 1));
-  s += fmt::format(", \"inside_silhouette\": {}", json_number(r.inside_silhouette));
-  s += fmt::format(", \"speed_limited\": {}", json_number(r.speed_limited));
+  JsonObject s;
+  s.integer("frames", r.frames).integer("damaged_frames", damaged);
+  s.number("frame_ms_median", r.frame_ms_median, 3).number("frame_ms_p99", r.frame_ms_p99, 3);
+  s.number("tracked_fraction", r.tracked_fraction, 4);
+  if (r.acquire_frames)
+    s.integer("acquire_frames", *r.acquire_frames);
+  else
+    s.null("acquire_frames");
+  s.number("bone_length_cv", r.bone_length_cv, 4).number("max_jump_mm", r.max_jump_mm, 1);
+  s.number("inside_silhouette", r.inside_silhouette, 4);
+  s.number("speed_limited", r.speed_limited, 4);
   if (r.wrong_person_frames) {
-    s += fmt::format(", \"accuracy_frames\": {}", r.accuracy_frames);
-    s += fmt::format(", \"mpjpe_mm\": {}", json_number(r.mpjpe_mm, 1));
-    s += fmt::format(", \"pck_10cm\": {}", json_number(r.pck_10cm));
-    s += fmt::format(", \"confident_wrong\": {}", json_number(r.confident_wrong));
-    s += fmt::format(", \"wrong_person_frames\": {}", *r.wrong_person_frames);
-    s += ", \"per_joint\": {";
+    s.integer("accuracy_frames", r.accuracy_frames).number("mpjpe_mm", r.mpjpe_mm, 1);
+    s.number("pck_10cm", r.pck_10cm, 4).number("confident_wrong", r.confident_wrong, 4);
+    s.integer("wrong_person_frames", *r.wrong_person_frames);
+    JsonObject per_joint;
     for (int j = 0; j < kJointCount; ++j) {
       const auto k = static_cast<std::size_t>(j);
       const std::optional<double> e =
           r.per_joint ? std::optional<double>((*r.per_joint)[k].mpjpe_mm) : std::nullopt;
       const std::optional<double> p =
           r.per_joint ? std::optional<double>((*r.per_joint)[k].pck_10cm) : std::nullopt;
-      s += fmt::format("{}\"{}\": {{\"mpjpe_mm\": {}, \"pck_10cm\": {}}}", j ? ", " : "",
-                       kJointNames[k], json_number(e, 1), json_number(p));
+      per_joint.raw(kJointNames[k],
+                    JsonObject().number("mpjpe_mm", e, 1).number("pck_10cm", p, 4).str());
     }
-    s += "}";
+    s.raw("per_joint", per_joint.str());
   }
-  s += "}";
-  return s;
+  return s.str();
 }
 
 void print_summary(const tracking::TrackReport& r, int damaged) {

@@ -1,4 +1,4 @@
-mimic_add_test(test_core SOURCES atomic_file_test.cpp file_policy_test.cpp laplacian_test.cpp
+mimic_add_test(test_core SOURCES atomic_file_test.cpp file_policy_test.cpp json_test.cpp laplacian_test.cpp
   DEPS mimic_core mimic_geometry)
 # The host tools' heap tuning (core/huge_pages.hpp): only the host tools use it, so the cross
 # presets leave it out ("host"); under qemu-user the restarted child inherits qemu's view.
