@@ -11,6 +11,7 @@
 
 #include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/error.hpp"
+#include "firmware/core/file_policy.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/core/smoothstep.hpp"
 #include "firmware/simulate/truth_csv.hpp"
@@ -320,6 +321,12 @@ int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int
                      bool overwrite) {
   if (frames < 0) throw error_at("--frames", fmt::format("{}: expected a count >= 0", frames));
   const int n = frames > 0 ? frames : sim.frame_count();
+  if (n > kMaxSimulatedFrames)
+    throw error_at("--frames", fmt::format("{} frames: expected at most {} ({} minutes at 30 Hz)",
+                                           n, kMaxSimulatedFrames, kMaxSimulatedFrames / 1800));
+  // A depth frame (PGM, 16-bit 640x480) plus its accelerometer sample and truth rows.
+  const std::uintmax_t frame_bytes = 640 * 480 * 2 + 4096;
+  check_free_space(out, static_cast<std::uintmax_t>(n) * frame_bytes);
   capture::DumpWriter writer(out, overwrite);
   const double wall0 = 1700000000.0;
   const std::uint32_t tick0 = 1000000;
@@ -353,12 +360,14 @@ int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int
 std::filesystem::path find_body_mesh(const std::string& given) {
   namespace fs = std::filesystem;
   if (!given.empty()) {
-    if (!fs::is_regular_file(given)) throw error_at("--body", given + ": no such file");
+    if (!fs::is_regular_file(given))
+      throw error_at("--body", given + ": " + what_is(given), ErrorKind::no_input);
     return given;
   }
   if (const char* env = std::getenv("MIMIC_BODY_MESH"); env && *env) {
     if (!fs::is_regular_file(env))
-      throw error_at("MIMIC_BODY_MESH", std::string(env) + ": no such file");
+      throw error_at("MIMIC_BODY_MESH", std::string(env) + ": " + what_is(env),
+                     ErrorKind::no_input);
     return env;
   }
   std::error_code ec;

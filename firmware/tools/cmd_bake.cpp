@@ -10,9 +10,11 @@
 #include <CLI/CLI.hpp>
 
 #include "firmware/core/error.hpp"
+#include "firmware/core/json.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/geometry/import.hpp"
+#include "firmware/tools/cli_policy.hpp"
 
 namespace mimic::tools {
 namespace {
@@ -48,12 +50,18 @@ class Progress {
 };
 
 std::string report_json(const deform::BakeReport& r, double import_s, double total_s) {
-  std::string phases = fmt::format("\"import\": {:.4f}", import_s);
-  for (const auto& p : r.phases) phases += fmt::format(", \"{}\": {:.4f}", p.name, p.seconds);
-  return fmt::format(
-      "{{\"bake_s\": {:.4f}, \"phases\": {{{}}}, \"vertices\": {}, \"triangles\": {}, "
-      "\"controls\": {}, \"crossed_triangles\": {}, \"cache_bytes\": {}}}",
-      total_s, phases, r.vertices, r.faces, r.transforms, r.crossed_triangles, r.cache_bytes);
+  JsonObject phases;
+  phases.number("import", import_s, 4);
+  for (const auto& p : r.phases) phases.number(p.name, p.seconds, 4);
+  return JsonObject()
+      .number("bake_s", total_s, 4)
+      .raw("phases", phases.str())
+      .integer("vertices", r.vertices)
+      .integer("triangles", r.faces)
+      .integer("controls", r.transforms)
+      .integer("crossed_triangles", r.crossed_triangles)
+      .integer("cache_bytes", static_cast<long long>(r.cache_bytes))
+      .str();
 }
 
 void run_bake(const BakeArgs& a) {
@@ -75,7 +83,7 @@ void run_bake(const BakeArgs& a) {
                           [&](const std::string& phase) { progress.phase(phase); });
   } catch (const Error& e) {
     progress.done();
-    throw error_at(a.mesh, e.what());
+    throw error_at(a.mesh, e.what(), e.kind());
   }
   progress.done();
   const double total_s =
@@ -94,10 +102,8 @@ void run_bake(const BakeArgs& a) {
 void register_bake(CLI::App& app) {
   auto args = std::make_shared<BakeArgs>();
   CLI::App* cmd = app.add_subcommand("bake", "Bake a character mesh into a deformation cache");
-  cmd->add_option("mesh", args->mesh, "Mesh file (OBJ, PLY, OFF, STL, glTF/GLB, FBX)")
-      ->required()
-      ->check(CLI::ExistingFile);
-  cmd->add_option("-o,--output", args->output, "Cache file to write")->required();
+  cmd->add_option("mesh", args->mesh, "Mesh file (OBJ, PLY, OFF, STL, glTF/GLB, FBX)")->required();
+  output_file(cmd->add_option("-o,--output", args->output, "Cache file to write"))->required();
   cmd->add_option("--fields", args->fields, "Eigenfields kept (the constant one dropped)")
       ->check(CLI::Range(1, 64));
   cmd->add_option("--isolines", args->isolines, "Isovalues per field")->check(CLI::Range(1, 200));
