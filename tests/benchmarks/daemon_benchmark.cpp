@@ -5,10 +5,10 @@
 // a 10 s simulated recording under fakenect, offscreen at 1280x720, and reads the figures mimicd
 // writes at exit (--stats). Two scenes: a visitor (Boxing_Toes), and nobody in front (the same
 // room with the body 8 m away, beyond the Kinect's range); and the visitor at 320x240, where the
-// raster is short enough not to hold the next frame in the hand-off. The latency comes split by stage
-// (the Kinect adapter's queue, tracking, filter + retarget + solve, the hand-off to the render
-// thread, the render thread before its submission); CPU and steady RSS count from READY on (the
-// start-up's preparation of four characters apart), the peak RSS from the start.
+// raster is short enough not to hold the next frame in the hand-off. The latency comes split by
+// stage (the Kinect adapter's queue, tracking, filter + retarget + solve, the hand-off to the
+// render thread, the render thread before its submission); CPU and steady RSS count from READY on
+// (the start-up's preparation of four characters apart), the peak RSS from the start.
 //
 // Run from a Release build: build/release/tests/benchmarks/bench_daemon. The figures name this
 // machine's load: compare runs made together, not across days; for a gain, A/B in one run:
