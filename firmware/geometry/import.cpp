@@ -59,6 +59,32 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
     collect(scene, *node.mChildren[c], transform, V, F, where, depth + 1);
 }
 
+// Every face of every mesh names 1 or more vertices, each in range, and each mesh's primitive
+// types are those of its faces (what triangulation relies on). The loaders leave the scene
+// writable until post-processing, which changes it in place too.
+void check_faces(const aiScene& scene, const std::string& where) {
+  for (unsigned m = 0; m < scene.mNumMeshes; ++m) {
+    aiMesh& mesh = *scene.mMeshes[m];
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      const aiFace& face = mesh.mFaces[f];
+      if (face.mNumIndices == 0 || !face.mIndices)
+        throw error_at(where,
+                       fmt::format("face {} of mesh '{}' names no vertex", f, mesh.mName.C_Str()));
+      for (unsigned k = 0; k < face.mNumIndices; ++k)
+        if (face.mIndices[k] >= mesh.mNumVertices)
+          throw error_at(where,
+                         fmt::format("face {} of mesh '{}' names vertex {} of {}", f,
+                                     mesh.mName.C_Str(), face.mIndices[k], mesh.mNumVertices));
+      types |= face.mNumIndices == 1   ? aiPrimitiveType_POINT
+               : face.mNumIndices == 2 ? aiPrimitiveType_LINE
+               : face.mNumIndices == 3 ? aiPrimitiveType_TRIANGLE
+                                       : aiPrimitiveType_POLYGON;
+    }
+    mesh.mPrimitiveTypes = types;
+  }
+}
+
 }  // namespace
 
 ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptions& options) {
@@ -80,7 +106,13 @@ ImportResult import_mesh(const std::filesystem::path& path, const MeshCheckOptio
     Assimp::Importer importer;
     // Keep assimp from dropping anything itself: we weld, clean and check ourselves so that every
     // refusal names the problem.
-    const aiScene* scene = importer.ReadFile(where, aiProcess_Triangulate | aiProcess_SortByPType);
+    const aiScene* scene = importer.ReadFile(where, 0);
+    if (!scene || !scene->mRootNode)
+      throw error_at(where, fmt::format("cannot read the mesh: {}", importer.GetErrorString()));
+    // assimp's post-processing asserts (abort()s the process) on a scene its own loader made from
+    // a damaged file, e.g. a PLY face with no vertices: its faces are checked first.
+    check_faces(*scene, where);
+    scene = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_SortByPType);
     if (!scene || !scene->mRootNode)
       throw error_at(where, fmt::format("cannot read the mesh: {}", importer.GetErrorString()));
     std::vector<double> V;

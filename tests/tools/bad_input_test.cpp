@@ -179,6 +179,13 @@ class BadInput : public ::testing::Test {
                "property float y\nproperty float z\nelement face 3000000000\n"
                "property list uchar int vertex_indices\nend_header\n" +
                    std::string(36, '\0'));
+    // Found by fuzz_mesh: a face list with a stray real number leaves assimp's PLY loader with an
+    // empty face, on which its triangulation asserted (abort) before the faces were checked.
+    write_file(in_ / "empty-face.ply",
+               "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+               "property float z\nelement face 4\nproperty list uchar int vertex_indices\n"
+               "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1.0\nelem\n3 0 1 3\n"
+               "3 1 2 3\n3 0 3 2\n");
     write_file(in_ / "bomb.stl", stl_bomb());
     write_file(in_ / "bomb.glb", glb_bomb());
     write_file(in_ / "deep.bvh", deep_bvh(100000));
@@ -255,6 +262,7 @@ std::vector<Row> rows() {
       {"IN/count.off", 65, "the vertex count"},
       {"IN/bomb.ply", 65, "declares 4000000000 vertex"},
       {"IN/bomb-binary.ply", 65, "declares 3000000000 face"},
+      {"IN/empty-face.ply", 65, "names no vertex"},
       {"IN/bomb.stl", 65, "declares 4294967295 triangles"},
       {"IN/bomb.glb", 65, "declares 1000000000 accessor elements"},
   };
