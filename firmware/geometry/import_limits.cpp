@@ -62,6 +62,15 @@ void check_ply(std::string_view head, std::uintmax_t size, const fs::path& where
     throw error_at(where.string(),
                    fmt::format("no PLY end_header in the first {} bytes", head.size()));
   }
+  // The header is text: assimp's PLY loader loops for ever on a NUL or other control byte in it
+  // (fuzz_mesh found one in a property's name).
+  for (std::size_t i = 0; i < end; ++i) {
+    const auto c = static_cast<unsigned char>(head[i]);
+    if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
+      throw error_at(where.string(), fmt::format("byte {} of the PLY header is {:#04x}: expected a "
+                                                 "text header",
+                                                 i, c));
+  }
   bool ascii = true;
   struct Element {
     std::string_view name;
