@@ -109,14 +109,7 @@ std::string read_bounded(const std::filesystem::path& path, std::uintmax_t max_b
   struct stat st {};
   if (::fstat(fd, &st) != 0)
     throw error_at(path.string(), "cannot stat: " + errno_text(), ErrorKind::io);
-  if (!S_ISREG(st.st_mode))
-    throw error_at(path.string(),
-                   fmt::format("is {}, not a regular file", file_type_name(st.st_mode)),
-                   ErrorKind::no_input);
-  const auto size = static_cast<std::uintmax_t>(st.st_size);
-  if (size > max_bytes)
-    throw error_at(path.string(),
-                   fmt::format("{} bytes, more than the {} this input may have", size, max_bytes));
+  const std::uintmax_t size = check_input_stat(path, st.st_mode, st.st_size, max_bytes);
   const std::uintmax_t cap = max_bytes < UINTMAX_MAX ? max_bytes + 1 : max_bytes;
   std::string text;
   text.resize(static_cast<std::size_t>(std::min(size, head)));

@@ -96,11 +96,15 @@ std::uintmax_t check_input_file(const fs::path& path, std::uintmax_t max_bytes) 
         path.string(),
         errno == ENOENT ? std::string("no such file") : "cannot read: " + errno_text(errno),
         ErrorKind::no_input);
-  if (!S_ISREG(st.st_mode))
-    throw error_at(path.string(),
-                   fmt::format("is {}, not a regular file", file_type_name(st.st_mode)),
+  return check_input_stat(path, st.st_mode, st.st_size, max_bytes);
+}
+
+std::uintmax_t check_input_stat(const fs::path& path, unsigned mode, std::intmax_t st_size,
+                                std::uintmax_t max_bytes) {
+  if (!S_ISREG(mode))
+    throw error_at(path.string(), fmt::format("is {}, not a regular file", file_type_name(mode)),
                    ErrorKind::no_input);
-  const auto size = static_cast<std::uintmax_t>(st.st_size);
+  const auto size = static_cast<std::uintmax_t>(st_size);
   if (size > max_bytes)
     throw error_at(path.string(),
                    fmt::format("{} bytes, more than the {} this input may have", size, max_bytes));

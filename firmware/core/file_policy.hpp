@@ -37,6 +37,10 @@ std::string what_is(const std::filesystem::path& path);
 // returns its size: for inputs a library opens itself (assimp). Throws mimic::Error naming the
 // path and what it is instead (ErrorKind::no_input; ErrorKind::data when too large).
 std::uintmax_t check_input_file(const std::filesystem::path& path, std::uintmax_t max_bytes);
+// The same checks on what stat() or fstat() said of `path` (st_mode, st_size): for a reader that
+// opened the file first, so that it checks the file it reads.
+std::uintmax_t check_input_stat(const std::filesystem::path& path, unsigned mode,
+                                std::intmax_t size, std::uintmax_t max_bytes);
 
 // The output policy: `out` is a new path in an existing folder, or an existing regular file that
 // is none of `inputs` (compared by device and inode, so a link or another spelling is caught);
