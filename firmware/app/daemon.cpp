@@ -455,10 +455,13 @@ int run_daemon(const DaemonOptions& options) {
       mode = KioskMode::switching;
     panel->led(led_lit(led_pattern(mode, pipeline.kinect_present()), monotonic_ns()));
 
-    // READY once a frame is shown (or 5 s after the threads started without a display: the
-    // start-up's bakes do not count), then the STATUS line when it changed, at most once a
-    // second.
-    const bool due = !ready ? (render.presented() > 0 || now - threads_started > 5s)
+    // READY once a frame is shown (or 5 s after the threads started when the render thread
+    // found no display: the start-up's bakes do not count), then the STATUS line when it
+    // changed, at most once a second. Not while the first display open and frame are under way:
+    // READY arms systemd's watchdog, and that render thread is not moving yet (on a slow board
+    // the EGL set-up and shader compiles take longer than the watchdog period).
+    const bool due = !ready ? (render.presented() > 0 ||
+                               (now - threads_started > 5s && render.display_missing()))
                             : now - last_status_time >= 1s;
     if (due) {
       const Pipeline::Names names = pipeline.names();

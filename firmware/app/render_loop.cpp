@@ -119,6 +119,7 @@ void RenderLoop::run() {
         renderer.reset();
         surface.reset();
         display_present_ = false;
+        display_missing_ = true;
         if (e.what() != last_problem)
           log::warn("display: none ({}); trying again, at most every 30 s", e.what());
         last_problem = e.what();
@@ -170,9 +171,11 @@ void RenderLoop::run() {
       if (p.from_depth) latency_.add(ms_between(p.arrival, submit));
       render_.add(ms_between(submit, done));
       if (!shown) {
+        display_missing_ = true;
         if (display_present_.exchange(false)) log::warn("display: no monitor connected; waiting");
         continue;
       }
+      display_missing_ = false;
       if (!display_present_.exchange(true) && presented_ > 0) log::info("display: back");
       const std::uint64_t presented = ++presented_;
       if (presented == 1) first_shown = done;

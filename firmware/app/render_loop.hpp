@@ -41,6 +41,9 @@ class RenderLoop {
 
   const Heartbeat& heartbeat() const { return heartbeat_; }
   bool display_present() const { return display_present_.load(); }
+  // True once the thread found no display to show on (an open that failed, or a card without a
+  // monitor), false again from the next frame shown; false while the first open is under way.
+  bool display_missing() const { return display_missing_.load(); }
   std::uint64_t presented() const { return presented_.load(); }
   // The character_key of the last frame presented (the kiosk is switching until it is the
   // pipeline's).
@@ -64,6 +67,7 @@ class RenderLoop {
   Heartbeat heartbeat_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> display_present_{false};
+  std::atomic<bool> display_missing_{false};
   std::atomic<std::uint64_t> presented_{0};
   std::atomic<std::uint64_t> presented_key_{0};
   mutable std::mutex mutex_;

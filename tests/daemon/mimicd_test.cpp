@@ -520,6 +520,32 @@ TEST_F(MimicdTest, AMissingCacheIsBakedIntoTheStateFolder) {
   EXPECT_THAT(read(d.log), HasSubstr("the shipped cache cannot be used"));
 }
 
+// No display (a KMS card that is not there, as on a board without its GPU driver): READY still
+// goes, once the render thread has found the display missing, with a STATUS saying so, and the
+// watchdog pings follow, since the thread waiting for a display moves. (While a display is still
+// being opened, READY waits for its first frame: the emulated board, tests/system, shows that.)
+TEST_F(MimicdTest, WithoutADisplayReadyComesOnceTheDisplayIsFoundMissing) {
+  std::string text = read(write_config());
+  const std::string surfaceless = "backend = \"surfaceless\"";
+  text.replace(text.find(surfaceless), surfaceless.size(),
+               "backend = \"kms\"\ndevice = \"" + (dir_ / "no-such-card").string() + "\"");
+  const std::string frames = "frames_dir = \"frames\"\n";  // only with the offscreen surface
+  text.erase(text.find(frames), frames.size());
+  write_file_atomic(dir_ / "mimic.toml", text);
+  Messages notify(dir_ / "notify");
+  const Daemon d = start({"--config", (dir_ / "mimic.toml").string()}, environment(notify.path()),
+                         dir_ / "mimicd.log");
+  const double ready = notify.wait_for("READY=1", 90s);
+  ASSERT_GE(ready, 0) << read(d.log);
+  EXPECT_THAT(notify.all().front().second, HasSubstr("no display")) << read(d.log);
+  std::this_thread::sleep_for(kWatchdogPeriod);
+  const double now = notify.since_start();
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0);
+  EXPECT_GE(notify.count("WATCHDOG=1", ready, now), 1) << read(d.log);
+  EXPECT_THAT(read(d.log), HasSubstr("no-such-card"));
+}
+
 TEST_F(MimicdTest, AStalledThreadStopsTheWatchdogPings) {
   const fs::path config = write_config();
   Messages notify(dir_ / "notify");
