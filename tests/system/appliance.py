@@ -148,10 +148,11 @@ class Appliance:
                 f"({score:.2f}; {scores})")
 
     def attract_when_replay_ends(self):
-        # fakenect neither loops nor exits at the end of the dump: the daemon sees a lost device.
+        # fakenect neither loops nor exits at the end of the dump: the daemon sees a lost device,
+        # which its STATUS line names ("no Kinect", app/kiosk.cpp's status_line), in attract mode.
         def lost():
             status = self.props("StatusText")["StatusText"]
-            return re.search(r"attract|no user|nobody|user: ?no|present: ?no", status, re.I) and status
+            return re.search(r"no Kinect|nobody in front", status) and status
         status = wait_for("STATUS saying attract mode after the recording's end", lost,
                           self.args.replay_seconds + 60, 2)
         a = self.shot("attract-1")
