@@ -59,6 +59,7 @@ const char* const kFiles[] = {
     "./usr/lib/systemd/system/mimicd.service",
     "./usr/lib/sysusers.d/mimic.conf",
     "./usr/lib/tmpfiles.d/mimic.conf",
+    "./usr/lib/modules-load.d/mimic.conf",
     "./usr/lib/udev/rules.d/70-mimic.rules",
     "./etc/mimic/mimic.toml",
     "./etc/mimic/characters/armadillo.toml",

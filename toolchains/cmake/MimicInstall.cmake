@@ -58,6 +58,8 @@ install(FILES ${PROJECT_SOURCE_DIR}/systemd/sysusers/mimic.conf
         DESTINATION lib/sysusers.d COMPONENT appliance)
 install(FILES ${PROJECT_SOURCE_DIR}/systemd/tmpfiles/mimic.conf
         DESTINATION lib/tmpfiles.d COMPONENT appliance)
+install(FILES ${PROJECT_SOURCE_DIR}/systemd/modules-load/mimic.conf
+        DESTINATION lib/modules-load.d COMPONENT appliance)
 # The configuration tree as configs/ has it, so its relative paths hold; all of it conffiles.
 set(mimic_conffiles /etc/mimic/mimic.toml)
 install(FILES ${PROJECT_SOURCE_DIR}/configs/mimic.toml DESTINATION /etc/mimic COMPONENT appliance)
