@@ -20,6 +20,15 @@ UNIT = "mimicd.service"
 BAD_CONFIG_EXIT = 78  # EX_CONFIG, the unit's RestartPreventExitStatus
 
 
+def parse_usec(text):
+    """Seconds from systemctl show's time span ("1min", "10s", "500ms", "1min 30s", "0")."""
+    units = {"us": 1e-6, "ms": 1e-3, "s": 1.0, "min": 60.0, "h": 3600.0}
+    total = 0.0
+    for number, unit in re.findall(r"([0-9.]+)\s*(us|ms|min|s|h)?", text):
+        total += float(number) * units[unit or "us"]
+    return total
+
+
 def characters(config_path):
     """The characters in button order, as the appliance config lists them (their file stems)."""
     with open(config_path) as f:
@@ -169,14 +178,20 @@ class Appliance:
     def watchdog(self):
         p = self.props("WatchdogUSec", "WatchdogTimestampMonotonic")
         first = int(p["WatchdogTimestampMonotonic"] or 0)
-        time.sleep(6)
+        # mimicd pings at half the period (the test's drop-in sets it for TCG): wait for one ping
+        # more, with a margin for the guest agent's own delays.
+        period = parse_usec(p["WatchdogUSec"])
+        if period <= 0:
+            raise Failure(f"the unit has no watchdog (WatchdogUSec={p['WatchdogUSec']})")
+        wait = period / 2 + 5
+        time.sleep(wait)
         second = int(self.props("WatchdogTimestampMonotonic")["WatchdogTimestampMonotonic"] or 0)
         if not second > first > 0:
-            raise Failure(f"no WATCHDOG ping in 6 s (last ping at {first} then {second} us, "
-                          f"WatchdogUSec={p['WatchdogUSec']})")
+            raise Failure(f"no WATCHDOG ping in {wait:.0f} s (last ping at {first} then {second} "
+                          f"us, WatchdogUSec={p['WatchdogUSec']})")
         if "watchdog timeout" in self.journal().lower():
             raise Failure("the journal has a watchdog timeout")
-        return f"last ping moved {(second - first) / 1e6:.1f} s in 6 s (WatchdogUSec={p['WatchdogUSec']})"
+        return f"last ping moved {(second - first) / 1e6:.1f} s in {wait:.0f} s (WatchdogUSec={p['WatchdogUSec']})"
 
     def no_errors(self):
         errors = self.journal(priority="err")
