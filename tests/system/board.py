@@ -348,6 +348,16 @@ def collect_journal(m):
     return f"{len(out.splitlines())} lines in journal.txt"
 
 
+def collect_threads(m):
+    """mimicd's threads (state, kernel wait channel, CPU time) as out/mimicd-threads.txt: which
+    one a stall or a slow frame is in (llvmpipe's workers, the render or the frame thread)."""
+    _, out, _ = m.agent.run("ps -L -o pid,tid,stat,wchan:24,time,comm -C mimicd", timeout=60,
+                            check=False)
+    with open(os.path.join(m.args.out, "mimicd-threads.txt"), "w") as f:
+        f.write(out)
+    return f"{max(len(out.splitlines()) - 1, 0)} threads in mimicd-threads.txt"
+
+
 def board_checks(m, checks, args):
     checks.check("the kernel boots to systemd", check_systemd, m)
     checks.check("virtio-gpu gives /dev/dri/card0", check_drm, m)
@@ -439,6 +449,8 @@ def main():
     finally:
         if machine is not None:
             try:
+                if args.checks == "appliance":
+                    checks.check("mimicd's threads collected", collect_threads, machine)
                 checks.check("the guest journal collected", collect_journal, machine)
             except Exception as error:  # the machine may be gone: say so, keep the verdict
                 log(f"journal not collected: {error}")
@@ -448,4 +460,8 @@ def main():
 
 
 if __name__ == "__main__":
+    # appliance.py imports this file as `board`: without this, that import would load it a second
+    # time, its Failure would be another class, and Checks.check (here, __main__) would let every
+    # appliance failure through as a traceback that ends the run before the later checks.
+    sys.modules.setdefault("board", sys.modules[__name__])
     sys.exit(main())
