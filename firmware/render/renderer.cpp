@@ -142,6 +142,10 @@ struct Renderer::State {
 
   GlFramebuffer msaa_framebuffer;
   GlRenderbuffer msaa_colour, msaa_depth;
+  // For a target without alpha only (a KMS window, XRGB8888): the multisampled frame resolved
+  // here first, then copied into the target (see ensure_framebuffer).
+  GlFramebuffer resolve_framebuffer;
+  GlRenderbuffer resolve_colour;
   FrameTarget target;
   Framing framing;
   float framed_aspect = 0.0f;
@@ -318,6 +322,29 @@ void Renderer::State::ensure_framebuffer(const FrameTarget& t) {
   if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
     throw error_at(kWhere, fmt::format("cannot make a {}x{} framebuffer with {} samples", t.width,
                                        t.height, samples));
+  // The frame keeps the shadow in alpha, so the multisampled buffer is RGBA8. GLES 3.0's
+  // BlitFramebuffer refuses to resolve it into a target of another format (INVALID_OPERATION,
+  // nothing drawn: a KMS window, XRGB8888, stayed black). Such a target gets the resolve in an
+  // RGBA8 buffer of one sample first; a blit between single-sample buffers may change format.
+  GLint alpha_bits = 8;
+  glBindFramebuffer(GL_FRAMEBUFFER, t.framebuffer);
+  glGetFramebufferAttachmentParameteriv(GL_FRAMEBUFFER,
+                                        t.framebuffer == 0 ? GL_BACK : GL_COLOR_ATTACHMENT0,
+                                        GL_FRAMEBUFFER_ATTACHMENT_ALPHA_SIZE, &alpha_bits);
+  resolve_framebuffer = GlFramebuffer();
+  resolve_colour = GlRenderbuffer();
+  if (samples > 0 && alpha_bits == 0) {
+    resolve_colour = make_renderbuffer();
+    glBindRenderbuffer(GL_RENDERBUFFER, resolve_colour.get());
+    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, t.width, t.height);
+    resolve_framebuffer = make_framebuffer();
+    glBindFramebuffer(GL_FRAMEBUFFER, resolve_framebuffer.get());
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                              resolve_colour.get());
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw error_at(kWhere,
+                     fmt::format("cannot make a {}x{} resolve framebuffer", t.width, t.height));
+  }
 }
 
 void Renderer::State::upload_transforms(std::span<const float> transforms) {
@@ -441,10 +468,22 @@ void Renderer::State::draw_frame() {
   glBindVertexArray(0);
 
   // Resolve into the surface's target.
+  for (int i = 0; i < 16 && glGetError() != GL_NO_ERROR; ++i) {
+  }  // earlier errors drained: the check below is the resolve's own
   glBindFramebuffer(GL_READ_FRAMEBUFFER, msaa_framebuffer.get());
+  if (resolve_framebuffer) {
+    glBindFramebuffer(GL_DRAW_FRAMEBUFFER, resolve_framebuffer.get());
+    glBlitFramebuffer(0, 0, target.width, target.height, 0, 0, target.width, target.height,
+                      GL_COLOR_BUFFER_BIT, GL_NEAREST);
+    glBindFramebuffer(GL_READ_FRAMEBUFFER, resolve_framebuffer.get());
+  }
   glBindFramebuffer(GL_DRAW_FRAMEBUFFER, target.framebuffer);
   glBlitFramebuffer(0, 0, target.width, target.height, 0, 0, target.width, target.height,
                     GL_COLOR_BUFFER_BIT, GL_NEAREST);
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw error_at(kWhere, fmt::format("resolving the {}x{} frame into the surface failed (GL "
+                                       "error 0x{:04x})",
+                                       target.width, target.height, e));
   glBindFramebuffer(GL_FRAMEBUFFER, target.framebuffer);
 }
 

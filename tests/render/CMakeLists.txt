@@ -11,7 +11,7 @@ target_link_libraries(mimic_render_test_support PUBLIC mimic_render mimic_geomet
 
 mimic_add_test(render_test
   SOURCES renderer_test.cpp render_errors_test.cpp render_units_test.cpp kms_surface_test.cpp
-          frame_check_test.cpp overlay_test.cpp
+          frame_check_test.cpp overlay_test.cpp opaque_target_test.cpp
   DEPS mimic_render_test_support mimic_display)
 # The program render_errors_test starts with Mesa's environment changed (one per case).
 add_executable(render_error_child render_error_child.cpp)
