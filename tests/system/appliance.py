@@ -14,7 +14,7 @@ import re
 import time
 
 import picture
-from board import Failure, log, unit_properties, wait_for
+from board import Failure, collect_threads, log, unit_properties, wait_for
 
 UNIT = "mimicd.service"
 BAD_CONFIG_EXIT = 78  # EX_CONFIG, the unit's RestartPreventExitStatus
@@ -227,8 +227,10 @@ class Appliance:
         if int(q["ExecMainStatus"]) != BAD_CONFIG_EXIT:
             raise Failure(f"mimicd exited with {q['ExecMainStatus']} on a bad config, expected "
                           f"{BAD_CONFIG_EXIT} (RestartPreventExitStatus)")
-        if r["ActiveState"] != "failed" or int(r["NRestarts"]) != before:
-            raise Failure(f"a restart followed the bad config: {r} (NRestarts was {before})")
+        # systemctl restart sets NRestarts back to 0: the count to keep is the one at the failure.
+        if r["ActiveState"] != "failed" or int(r["NRestarts"]) != int(q["NRestarts"]):
+            raise Failure(f"a restart followed the bad config: {r} (NRestarts was "
+                          f"{q['NRestarts']} when it failed, {before} before the restart)")
         reason = self.journal(priority="err").strip().splitlines()[-1:]
         self.m.agent.run("mv /etc/mimic/mimic.toml.good /etc/mimic/mimic.toml")
         return f"exit {q['ExecMainStatus']}, unit {r['ActiveState']}, no restart; journal: {reason}"
@@ -240,6 +242,7 @@ def checks(machine, record, args):
         return
     record.check("a character on screen", app.character_on_screen)
     record.check("it moves with the replayed visitor", app.follows_visitor)
+    record.check("mimicd's threads collected", collect_threads, machine)
     record.check("a button press switches the character", app.button_switches)
     record.check("attract mode when the recording ends", app.attract_when_replay_ends)
     record.check("WATCHDOG pings while frames flow", app.watchdog)

@@ -449,8 +449,6 @@ def main():
     finally:
         if machine is not None:
             try:
-                if args.checks == "appliance":
-                    checks.check("mimicd's threads collected", collect_threads, machine)
                 checks.check("the guest journal collected", collect_journal, machine)
             except Exception as error:  # the machine may be gone: say so, keep the verdict
                 log(f"journal not collected: {error}")
