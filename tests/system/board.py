@@ -364,7 +364,10 @@ def board_checks(m, checks, args):
     checks.check("gpio-sim chip: a line follows its pull", check_gpio_sim, m, args.gpio_label,
                  args.gpio_line)
     checks.check("fakenect replays in the guest", check_fakenect_tools, m)
-    checks.check("the screen shows the console", check_console_on_screen, m)
+    # With the package installed mimicd owns the screen from boot on: no console to see there
+    # (the appliance's checks look at what it draws instead).
+    if args.checks == "board":
+        checks.check("the screen shows the console", check_console_on_screen, m)
 
 
 def pace(source, dest, factor):
