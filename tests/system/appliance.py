@@ -125,8 +125,9 @@ class Appliance:
     def follows_visitor(self):
         status = self.props("StatusText")["StatusText"]
         masks = []
+        # Shots further apart than a frame takes under TCG (about 10 s at 640x480).
         for i in range(1, 4):
-            time.sleep(4)
+            time.sleep(12)
             masks.append(self.shot(f"tracking-{i}"))
         changes = [picture.difference(a, b) for a, b in zip(masks, masks[1:])]
         self.tracking_change = max(changes)
@@ -145,11 +146,17 @@ class Appliance:
             status = self.props("StatusText")["StatusText"]
             return want in status and status
         status = wait_for(f"STATUS naming {want} after the press", switched, 30, 1)
-        time.sleep(2)
-        mask = self.shot("switched")
-        best, score, scores = self.closest(mask)
-        if best != want:
-            raise Failure(f"switched.png looks most like {best} ({scores}), expected {want}")
+        # STATUS changes when the frame thread switches; under TCG (0.1 fps at 640x480) the
+        # screen shows the new character one or two frames later: look again for a minute.
+        def on_screen():
+            best, score, scores = self.closest(self.shot("switched"))
+            return best == want and (best, score, scores)
+        try:
+            best, score, scores = wait_for(f"{want} on screen after the press", on_screen, 60, 5)
+        except Failure:
+            best, _, scores = self.closest(self.shots["switched"])
+            raise Failure(f"switched.png looks most like {best} ({scores}) a minute after STATUS "
+                          f"named {want}")
         lines = self.journal(since=since)
         if want not in lines:
             raise Failure(f"the journal since the press does not mention {want}:\n{lines[-800:]}")
