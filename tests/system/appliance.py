@@ -14,10 +14,19 @@ import re
 import time
 
 import picture
-from board import Failure, log, unit_properties, wait_for
+from board import Failure, collect_threads, log, unit_properties, wait_for
 
 UNIT = "mimicd.service"
 BAD_CONFIG_EXIT = 78  # EX_CONFIG, the unit's RestartPreventExitStatus
+
+
+def parse_usec(text):
+    """Seconds from systemctl show's time span ("1min", "10s", "500ms", "1min 30s", "0")."""
+    units = {"us": 1e-6, "ms": 1e-3, "s": 1.0, "min": 60.0, "h": 3600.0}
+    total = 0.0
+    for number, unit in re.findall(r"([0-9.]+)\s*(us|ms|min|s|h)?", text):
+        total += float(number) * units[unit or "us"]
+    return total
 
 
 def characters(config_path):
@@ -116,8 +125,9 @@ class Appliance:
     def follows_visitor(self):
         status = self.props("StatusText")["StatusText"]
         masks = []
+        # Shots further apart than a frame takes under TCG (about 10 s at 640x480).
         for i in range(1, 4):
-            time.sleep(4)
+            time.sleep(12)
             masks.append(self.shot(f"tracking-{i}"))
         changes = [picture.difference(a, b) for a, b in zip(masks, masks[1:])]
         self.tracking_change = max(changes)
@@ -136,11 +146,17 @@ class Appliance:
             status = self.props("StatusText")["StatusText"]
             return want in status and status
         status = wait_for(f"STATUS naming {want} after the press", switched, 30, 1)
-        time.sleep(2)
-        mask = self.shot("switched")
-        best, score, scores = self.closest(mask)
-        if best != want:
-            raise Failure(f"switched.png looks most like {best} ({scores}), expected {want}")
+        # STATUS changes when the frame thread switches; under TCG (0.1 fps at 640x480) the
+        # screen shows the new character one or two frames later: look again for a minute.
+        def on_screen():
+            best, score, scores = self.closest(self.shot("switched"))
+            return best == want and (best, score, scores)
+        try:
+            best, score, scores = wait_for(f"{want} on screen after the press", on_screen, 60, 5)
+        except Failure:
+            best, _, scores = self.closest(self.shots["switched"])
+            raise Failure(f"switched.png looks most like {best} ({scores}) a minute after STATUS "
+                          f"named {want}")
         lines = self.journal(since=since)
         if want not in lines:
             raise Failure(f"the journal since the press does not mention {want}:\n{lines[-800:]}")
@@ -148,10 +164,11 @@ class Appliance:
                 f"({score:.2f}; {scores})")
 
     def attract_when_replay_ends(self):
-        # fakenect neither loops nor exits at the end of the dump: the daemon sees a lost device.
+        # fakenect neither loops nor exits at the end of the dump: the daemon sees a lost device,
+        # which its STATUS line names ("no Kinect", app/kiosk.cpp's status_line), in attract mode.
         def lost():
             status = self.props("StatusText")["StatusText"]
-            return re.search(r"attract|no user|nobody|user: ?no|present: ?no", status, re.I) and status
+            return re.search(r"no Kinect|nobody in front", status) and status
         status = wait_for("STATUS saying attract mode after the recording's end", lost,
                           self.args.replay_seconds + 60, 2)
         a = self.shot("attract-1")
@@ -168,14 +185,20 @@ class Appliance:
     def watchdog(self):
         p = self.props("WatchdogUSec", "WatchdogTimestampMonotonic")
         first = int(p["WatchdogTimestampMonotonic"] or 0)
-        time.sleep(6)
+        # mimicd pings at half the period (the test's drop-in sets it for TCG): wait for one ping
+        # more, with a margin for the guest agent's own delays.
+        period = parse_usec(p["WatchdogUSec"])
+        if period <= 0:
+            raise Failure(f"the unit has no watchdog (WatchdogUSec={p['WatchdogUSec']})")
+        wait = period / 2 + 5
+        time.sleep(wait)
         second = int(self.props("WatchdogTimestampMonotonic")["WatchdogTimestampMonotonic"] or 0)
         if not second > first > 0:
-            raise Failure(f"no WATCHDOG ping in 6 s (last ping at {first} then {second} us, "
-                          f"WatchdogUSec={p['WatchdogUSec']})")
+            raise Failure(f"no WATCHDOG ping in {wait:.0f} s (last ping at {first} then {second} "
+                          f"us, WatchdogUSec={p['WatchdogUSec']})")
         if "watchdog timeout" in self.journal().lower():
             raise Failure("the journal has a watchdog timeout")
-        return f"last ping moved {(second - first) / 1e6:.1f} s in 6 s (WatchdogUSec={p['WatchdogUSec']})"
+        return f"last ping moved {(second - first) / 1e6:.1f} s in {wait:.0f} s (WatchdogUSec={p['WatchdogUSec']})"
 
     def no_errors(self):
         errors = self.journal(priority="err")
@@ -211,8 +234,10 @@ class Appliance:
         if int(q["ExecMainStatus"]) != BAD_CONFIG_EXIT:
             raise Failure(f"mimicd exited with {q['ExecMainStatus']} on a bad config, expected "
                           f"{BAD_CONFIG_EXIT} (RestartPreventExitStatus)")
-        if r["ActiveState"] != "failed" or int(r["NRestarts"]) != before:
-            raise Failure(f"a restart followed the bad config: {r} (NRestarts was {before})")
+        # systemctl restart sets NRestarts back to 0: the count to keep is the one at the failure.
+        if r["ActiveState"] != "failed" or int(r["NRestarts"]) != int(q["NRestarts"]):
+            raise Failure(f"a restart followed the bad config: {r} (NRestarts was "
+                          f"{q['NRestarts']} when it failed, {before} before the restart)")
         reason = self.journal(priority="err").strip().splitlines()[-1:]
         self.m.agent.run("mv /etc/mimic/mimic.toml.good /etc/mimic/mimic.toml")
         return f"exit {q['ExecMainStatus']}, unit {r['ActiveState']}, no restart; journal: {reason}"
@@ -224,6 +249,7 @@ def checks(machine, record, args):
         return
     record.check("a character on screen", app.character_on_screen)
     record.check("it moves with the replayed visitor", app.follows_visitor)
+    record.check("mimicd's threads collected", collect_threads, machine)
     record.check("a button press switches the character", app.button_switches)
     record.check("attract mode when the recording ends", app.attract_when_replay_ends)
     record.check("WATCHDOG pings while frames flow", app.watchdog)

@@ -348,13 +348,26 @@ def collect_journal(m):
     return f"{len(out.splitlines())} lines in journal.txt"
 
 
+def collect_threads(m):
+    """mimicd's threads (state, kernel wait channel, CPU time) as out/mimicd-threads.txt: which
+    one a stall or a slow frame is in (llvmpipe's workers, the render or the frame thread)."""
+    _, out, _ = m.agent.run("ps -L -o pid,tid,stat,wchan:24,time,comm -C mimicd", timeout=60,
+                            check=False)
+    with open(os.path.join(m.args.out, "mimicd-threads.txt"), "w") as f:
+        f.write(out)
+    return f"{max(len(out.splitlines()) - 1, 0)} threads in mimicd-threads.txt"
+
+
 def board_checks(m, checks, args):
     checks.check("the kernel boots to systemd", check_systemd, m)
     checks.check("virtio-gpu gives /dev/dri/card0", check_drm, m)
     checks.check("gpio-sim chip: a line follows its pull", check_gpio_sim, m, args.gpio_label,
                  args.gpio_line)
     checks.check("fakenect replays in the guest", check_fakenect_tools, m)
-    checks.check("the screen shows the console", check_console_on_screen, m)
+    # With the package installed mimicd owns the screen from boot on: no console to see there
+    # (the appliance's checks look at what it draws instead).
+    if args.checks == "board":
+        checks.check("the screen shows the console", check_console_on_screen, m)
 
 
 def pace(source, dest, factor):
@@ -448,4 +461,8 @@ def main():
 
 
 if __name__ == "__main__":
+    # appliance.py imports this file as `board`: without this, that import would load it a second
+    # time, its Failure would be another class, and Checks.check (here, __main__) would let every
+    # appliance failure through as a traceback that ends the run before the later checks.
+    sys.modules.setdefault("board", sys.modules[__name__])
     sys.exit(main())
