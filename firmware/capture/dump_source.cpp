@@ -17,6 +17,10 @@ SourceEvent DumpSource::next(std::chrono::milliseconds timeout) {
     // The cursor moves past each file before it is read: a damaged file throws once, and the
     // next call goes on with the files after it (a damaged depth file still uses its sequence
     // number, so later frames keep their place in the recording).
+    if (e.gap) {  // the device gone for a while: the last reading holds, the next frame is due
+      ++cursor_;  // at its own wall-clock time
+      continue;
+    }
     if (e.type == 'a') {
       ++cursor_;
       accel_ = read_accel_file(path);

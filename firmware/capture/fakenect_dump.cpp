@@ -148,6 +148,7 @@ DumpIndex read_dump_index(const fs::path& dir) {
     e.line = number;
     if (!fs::is_regular_file(dir / e.file, ec))
       throw error_at(where, "lists '" + e.file + "', which is missing");
+    e.gap = e.type == 'a' && fs::file_size(dir / e.file, ec) == 0 && !ec;
     if (!index.entries.empty() && e.wallclock < index.entries.back().wallclock)
       throw error_at(where, "wall-clock time goes backwards");
     index.entries.push_back(std::move(e));
@@ -220,6 +221,7 @@ DumpIndex validate_dump(const fs::path& dir) {
   DumpIndex index = read_dump_index(dir);
   for (const DumpEntry& e : index.entries) {
     const fs::path p = dir / e.file;
+    if (e.gap) continue;
     if (e.type == 'd')
       read_depth_file(p);
     else if (e.type == 'r')
@@ -307,6 +309,10 @@ void DumpWriter::add_rgb(double wallclock, std::uint32_t timestamp,
 
 void DumpWriter::add_accel(double wallclock, std::uint32_t timestamp, const AccelSample& a) {
   add('a', wallclock, timestamp, accel_file_bytes(a));
+}
+
+void DumpWriter::add_gap(double wallclock, std::uint32_t timestamp) {
+  add('a', wallclock, timestamp, std::string());
 }
 
 void DumpWriter::flush() {

@@ -5,6 +5,10 @@
 //   r-*.ppm   "P6 640 480 255\n" + 640*480*3 bytes RGB
 //   a-*.dump  the 12-byte freenect_raw_tilt_state (AccelSample)
 // WALLCLOCK (seconds, float) paces fakenect's playback; TIMESTAMP is what the callback receives.
+// An empty a-*.dump is a gap: fakenect cannot read it whole, so its freenect_process_events fails
+// there (-1, as libfreenect does when the device is unplugged) and plays on from the next line at
+// the next call; the Kinect adapter then sees a device lost and found again (an unplug and its
+// return: fakenect 0.5.3 cannot start a dump again, its init and shutdown do nothing).
 //
 // fakenect itself crashes on a truncated file and stops at a blank line; this reader validates
 // every file (header, size, values <= 2047) and throws mimic::Error naming the file (and the
@@ -24,6 +28,7 @@ struct DumpEntry {
   std::uint32_t timestamp = 0;
   std::string file;  // name inside the dump folder
   int line = 0;      // line in INDEX.txt (1-based)
+  bool gap = false;  // an empty a-*.dump: the device gone here (see above); nothing to read
 };
 
 struct DumpIndex {
@@ -62,6 +67,8 @@ class DumpWriter {
   void add_depth(double wallclock, std::uint32_t timestamp, const std::vector<std::uint16_t>& raw);
   void add_rgb(double wallclock, std::uint32_t timestamp, const std::vector<std::uint8_t>& rgb);
   void add_accel(double wallclock, std::uint32_t timestamp, const AccelSample& a);
+  // An empty a-*.dump: under fakenect the device is lost here and found again at the next entry.
+  void add_gap(double wallclock, std::uint32_t timestamp);
   void flush();
   void finish() { flush(); }
   int depth_count() const { return depth_count_; }

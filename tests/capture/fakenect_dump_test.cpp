@@ -118,6 +118,33 @@ TEST_F(DumpTest, DumpSourceGoesOnAfterADamagedFile) {
   EXPECT_EQ(source.next(std::chrono::milliseconds(10)).kind, SourceEvent::Kind::finished);
 }
 
+// An empty accelerometer file is a gap (the device unplugged there under fakenect): it validates,
+// and the dump reader goes on past it with the last reading.
+TEST_F(DumpTest, AnEmptyAccelerometerFileIsAGap) {
+  DumpWriter w(dir_);
+  w.add_accel(100.0, timestamp_of(0), accel_for_tilt(10));
+  w.add_depth(100.0, timestamp_of(0), ramp(0));
+  w.add_gap(100.1, timestamp_of(1));
+  w.add_depth(103.0, timestamp_of(2), ramp(2));
+  w.finish();
+  const DumpIndex index = validate_dump(dir_);
+  ASSERT_EQ(index.entries.size(), 4u);
+  EXPECT_FALSE(index.entries[0].gap);
+  EXPECT_TRUE(index.entries[2].gap);
+  EXPECT_EQ(fs::file_size(dir_ / index.entries[2].file), 0u);
+  DumpSource source(dir_);
+  EXPECT_EQ(source.next(std::chrono::milliseconds(10)).frame.sequence, 0u);
+  const SourceEvent ev = source.next(std::chrono::milliseconds(10));
+  ASSERT_EQ(ev.kind, SourceEvent::Kind::frame);
+  EXPECT_EQ(ev.frame.raw, ramp(2));
+  EXPECT_EQ(ev.frame.accel.tilt_half_degrees, 20);
+  // Only an accelerometer file may be empty: an empty depth file is still refused.
+  fs::resize_file(dir_ / index.entries[1].file, 0);
+  const std::string msg = error_of([&] { validate_dump(dir_); });
+  EXPECT_THAT(msg, HasSubstr(index.entries[1].file));
+  EXPECT_THAT(msg, HasSubstr("malformed header"));
+}
+
 TEST_F(DumpTest, RefusesATruncatedDepthFile) {
   write_dump();
   const fs::path d = first('d');

@@ -203,6 +203,43 @@ TEST_F(FakenectTest, EndOfDumpIsALostDeviceRetriedWithoutHangOrCrash) {
   EXPECT_LT(std::chrono::steady_clock::now() - start, 8s) << "the destructor must not hang";
 }
 
+// The Kinect unplugged and plugged back, as fakenect 0.5.3 can play it: a gap entry (an empty
+// a-*.dump) makes its process_events fail as libfreenect's does for a device gone, and the next
+// call plays on. The adapter reports `lost`, closes the device, re-opens it after the interval and
+// reports `found` with the first frame after the gap, which comes at its wall-clock time.
+TEST_F(FakenectTest, AnUnplugAndReturnIsLostThenFound) {
+  expect_fakenect();
+  capture::DumpWriter w(tmp_ / "dump");
+  for (int k = 0; k < 3; ++k)
+    w.add_depth(1.0 + k / 30.0, static_cast<std::uint32_t>(k),
+                std::vector<std::uint16_t>(capture::kDepthPixels, 700));
+  w.add_gap(1.1, 3);
+  for (int k = 4; k < 7; ++k)
+    w.add_depth(3.0 + k / 30.0, static_cast<std::uint32_t>(k),
+                std::vector<std::uint16_t>(capture::kDepthPixels, 800));
+  w.finish();
+  play(tmp_ / "dump");
+  KinectOptions options;
+  options.reopen_interval = 300ms;
+  KinectSource source(options);
+  std::vector<SourceEvent> events = drain(source, 10s);
+  ASSERT_EQ(events.size(), 4u);
+  EXPECT_EQ(events.back().kind, SourceEvent::Kind::lost);
+  EXPECT_THAT(events.back().detail, ::testing::HasSubstr("process_events"));
+  const auto lost = std::chrono::steady_clock::now();
+  std::vector<SourceEvent> after = drain(source, 10s);  // up to the dump's end, a second `lost`
+  const auto found_at = std::chrono::steady_clock::now();
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[0].kind, SourceEvent::Kind::found);
+  for (std::size_t k = 1; k < 4; ++k) {
+    ASSERT_EQ(after[k].kind, SourceEvent::Kind::frame);
+    EXPECT_EQ(after[k].frame.raw[0], 800);
+  }
+  EXPECT_EQ(after[4].kind, SourceEvent::Kind::lost);
+  // The frames after the gap came at their wall-clock time (about 2 s after the last before it).
+  EXPECT_GT(found_at - lost, 1500ms);
+}
+
 TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
   expect_fakenect();
   if (!fs::exists(openiss() / "INDEX.txt"))
