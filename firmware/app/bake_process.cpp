@@ -114,6 +114,9 @@ struct Child {
 
 void run(const fs::path& program, const fs::path& mesh, const fs::path& out,
          const BakePhase& phase) {
+  // A bake killed with the daemon (a power cut, systemd's SIGKILL of the unit's processes) could
+  // not remove its temporary: this is the one writer of `out`, so what is there is stale.
+  remove_partial(out);
   Pipe out_pipe, err_pipe;
   SpawnActions sa;
   SpawnAttributes attributes;

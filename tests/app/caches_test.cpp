@@ -2,14 +2,22 @@
 // bake into the state folder; refused caches named with the reason; no bake when not allowed.
 #include "firmware/app/caches.hpp"
 
+#include <cstring>
 #include <fstream>
+#include <functional>
+#include <limits>
+#include <type_traits>
+
+#include <xxhash.h>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "firmware/core/atomic_file.hpp"
 #include "firmware/core/error.hpp"
 #include "firmware/deform/bake.hpp"
 #include "firmware/deform/cache.hpp"
+#include "firmware/deform/cache_writer.hpp"
 #include "firmware/geometry/mesh_io.hpp"
 #include "tests/config/config_test_support.hpp"
 
@@ -91,6 +99,120 @@ TEST_F(Caches, ACorruptCacheIsRefused) {
   const CacheChoice c = choose_cache(character_, state(), baker());
   EXPECT_EQ(c.source, CacheChoice::Source::baked);
   EXPECT_THAT(c.refused, HasSubstr(character_.cache.string()));
+}
+
+std::vector<std::byte> file_bytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  const std::string s((std::istreambuf_iterator<char>(in)), {});
+  std::vector<std::byte> b(s.size());
+  std::memcpy(b.data(), s.data(), s.size());
+  return b;
+}
+
+// The header's fields as cache.cpp lays them out, and its checksum made to match again: a cache
+// another build wrote, not a damaged one.
+constexpr std::size_t kVersionAt = 8, kByteOrderAt = 12, kHeaderChecksumAt = 120;
+void put_u32(std::vector<std::byte>& b, std::size_t at, std::uint32_t v) {
+  std::memcpy(b.data() + at, &v, sizeof v);
+  const std::uint64_t sum = XXH3_64bits(b.data(), kHeaderChecksumAt);
+  std::memcpy(b.data() + kHeaderChecksumAt, &sum, sizeof sum);
+}
+
+// The cache rewritten through the writer with its last mesh coordinate NaN: every checksum
+// matches, the values do not.
+std::vector<std::byte> with_a_nan(const fs::path& p) {
+  const deform::CharacterCache good = deform::CharacterCache::open(p);
+  deform::CacheWriter w;
+  for (const deform::SectionView& s : good.sections()) {
+    auto copy = [&](auto zero) {
+      std::vector<decltype(zero)> d(s.bytes / sizeof zero);
+      std::memcpy(d.data(), s.data, s.bytes);
+      if constexpr (std::is_floating_point_v<decltype(zero)>)
+        if (s.name == "mesh.V" && !d.empty())
+          d.back() = std::numeric_limits<decltype(zero)>::quiet_NaN();
+      w.add(std::string(s.name), std::span<const decltype(zero)>(d), s.rows, s.cols);
+    };
+    switch (s.type) {
+      case deform::ElementType::f32:
+        copy(0.0f);
+        break;
+      case deform::ElementType::f64:
+        copy(0.0);
+        break;
+      case deform::ElementType::i32:
+        copy(std::int32_t{0});
+        break;
+      case deform::ElementType::u16:
+        copy(std::uint16_t{0});
+        break;
+      case deform::ElementType::u8:
+        copy(std::uint8_t{0});
+        break;
+    }
+  }
+  return w.serialize(good.info());
+}
+
+// A cache from another architecture's build (the other byte order), another format version, or
+// with valid checksums but a NaN in it: refused at start with the reason, in the configured place
+// and in the state folder alike, and baked again; never used, never a crash.
+TEST_F(Caches, ForeignAndPoisonedCachesAreRefusedAndBakedAgain) {
+  struct Case {
+    const char* name;
+    std::function<std::vector<std::byte>(const fs::path&)> spoil;
+    const char* reason;
+  };
+  const std::vector<Case> cases = {
+      {"byte order",
+       [](const fs::path& p) {
+         auto b = file_bytes(p);
+         put_u32(b, kByteOrderAt, 0x04030201u);
+         return b;
+       },
+       "another byte order"},
+      {"version",
+       [](const fs::path& p) {
+         auto b = file_bytes(p);
+         put_u32(b, kVersionAt, deform::kCacheFormatVersion + 1);
+         return b;
+       },
+       "bake it again"},
+      {"nan", with_a_nan, "section 'mesh.V': element"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    fs::remove_all(state());
+    bake_configured();
+    const std::vector<std::byte> spoiled = c.spoil(character_.cache);
+    write_file_atomic(character_.cache, std::span<const std::byte>(spoiled));
+    const CacheChoice baked = choose_cache(character_, state(), baker());
+    EXPECT_EQ(baked.source, CacheChoice::Source::baked);
+    EXPECT_THAT(baked.refused, HasSubstr(character_.cache.string()));
+    EXPECT_THAT(baked.refused, HasSubstr(c.reason));
+    // The same in the state folder (a bake by an older build kept there): baked over.
+    write_file_atomic(baked.path, std::span<const std::byte>(spoiled));
+    const CacheChoice again = choose_cache(character_, state(), baker());
+    EXPECT_EQ(again.source, CacheChoice::Source::baked);
+    EXPECT_THAT(again.refused, HasSubstr(baked.path.string() + ": "));
+    EXPECT_THAT(again.refused, HasSubstr(c.reason));
+    deform::CacheOpenOptions fresh;
+    fresh.source_mesh = character_.mesh;
+    EXPECT_NO_THROW(deform::CharacterCache::open(again.path, fresh));
+  }
+}
+
+// A bake killed with the daemon (a power cut; systemd's SIGKILL of the unit's processes) leaves
+// atomic_file's temporary beside the cache: the next bake of that cache removes it.
+TEST_F(Caches, ATemporaryAKilledBakeLeftIsRemoved) {
+  fs::create_directories(state() / "caches");
+  const fs::path left = state() / "caches" / ".blob.cache.tmp-Ab12Cd";
+  test::write_text(left, "half a cache");
+  test::write_text(state() / "caches" / ".other.cache.tmp-Ab12Cd", "another's");
+  const CacheChoice baked = choose_cache(character_, state(), baker());
+  EXPECT_EQ(baked.source, CacheChoice::Source::baked);
+  EXPECT_FALSE(fs::exists(left)) << "a killed bake's temporary stays";
+  EXPECT_TRUE(fs::exists(state() / "caches" / ".other.cache.tmp-Ab12Cd"))
+      << "only this cache's temporaries go";
 }
 
 TEST_F(Caches, AnUnbakeableMeshSaysSo) {
