@@ -5,6 +5,7 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <utility>
 
 #include <fmt/ranges.h>
 #include <libfreenect.h>
@@ -94,7 +95,8 @@ KinectSource::~KinectSource() {
 
 std::string KinectSource::describe() const {
   std::lock_guard lock(mutex_);
-  return "kinect " + (opened_serial_.empty() ? options_.serial : opened_serial_);
+  const std::string& serial = opened_serial_.empty() ? options_.serial : opened_serial_;
+  return serial.empty() ? std::string("the first Kinect") : "the Kinect with serial " + serial;
 }
 
 std::size_t KinectSource::dropped_frames() const {
@@ -109,7 +111,19 @@ void KinectSource::set_led(capture::Led led) {
 
 SourceEvent KinectSource::next(std::chrono::milliseconds timeout) {
   std::unique_lock lock(mutex_);
-  if (!ready_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) return {};
+  if (!ready_.wait_for(lock, timeout, [&] { return !queue_.empty(); })) {
+    if (!flowing_ || lost_said_ ||
+        std::chrono::steady_clock::now() - last_posted_frame_ <= options_.stall_timeout)
+      return {};
+    // Frames flowed and stopped, and the event thread has not said so (held by libfreenect).
+    lost_said_ = true;
+    flowing_ = false;
+    SourceEvent ev;
+    ev.kind = SourceEvent::Kind::lost;
+    ev.detail = "no frame for " + std::to_string(options_.stall_timeout.count()) + " ms";
+    log::warn("kinect: lost ({}); waiting for frames", ev.detail);
+    return ev;
+  }
   SourceEvent ev = std::move(queue_.front());
   queue_.pop_front();
   return ev;
@@ -278,15 +292,19 @@ void KinectSource::on_depth(const void* data, std::uint32_t timestamp) {
     f.rgb.clear();
   }
   last_frame_ = std::chrono::steady_clock::now();
-  if (!streaming_) {
-    streaming_ = true;
-    if (lost_reported_) {
-      lost_reported_ = false;
-      SourceEvent found;
-      found.kind = SourceEvent::Kind::found;
-      found.detail = describe();
-      post(std::move(found));
-    }
+  streaming_ = true;
+  bool was_lost = false;
+  {
+    std::lock_guard lock(mutex_);
+    was_lost = std::exchange(lost_said_, false);
+    flowing_ = true;
+    last_posted_frame_ = last_frame_;
+  }
+  if (was_lost) {
+    SourceEvent found;
+    found.kind = SourceEvent::Kind::found;
+    found.detail = "found again: " + describe() + " delivers frames";
+    post(std::move(found));
   }
   post(std::move(ev));
 }
@@ -306,8 +324,11 @@ void KinectSource::run() {
   });
   auto report_lost = [&](const std::string& why) {
     device_.reset();
-    if (lost_reported_) return;
-    lost_reported_ = true;
+    {
+      std::lock_guard lock(mutex_);
+      flowing_ = false;
+      if (std::exchange(lost_said_, true)) return;  // said already (by next(): a stall)
+    }
     log::warn("kinect: lost ({}); re-opening every {} ms", why, options_.reopen_interval.count());
     SourceEvent ev;
     ev.kind = SourceEvent::Kind::lost;

@@ -7,7 +7,10 @@
 // delivering (process_events fails, no frame for `stall_timeout`, a libusb hot-plug "left"
 // notification, or the end of a fakenect dump) it reports `lost`, closes everything and re-opens
 // every `reopen_interval` (at once on a hot-plug "arrived") until frames flow again, then reports
-// `found`. Nothing here blocks longer than the caller's timeout or one process_events call.
+// `found`. A stall is also judged on the consumer's side, in next(): libfreenect may hold the event
+// thread (fakenect sleeps through a recording's gap inside process_events), and the kiosk must not
+// wait for it to say the frames stopped. Nothing here blocks longer than the caller's timeout or
+// one process_events call.
 //
 // Under fakenect (the fakenect libfreenect.so first on LD_LIBRARY_PATH, FAKENECT_PATH=DUMP) this
 // very code replays a recording; see fakenect_library_dir().
@@ -76,13 +79,18 @@ class KinectSource final : public capture::DepthSource {
   capture::Led led_ = capture::Led::green;
   std::string opened_serial_;
   std::vector<capture::DepthFrame> spare_;  // recycled frames (their buffers), a few at most
+  // Said by either thread: `lost` posted and no frame since (the next one posts `found`); and
+  // when the last frame came while frames flow (next() judges a stall by it: the event thread
+  // cannot while libfreenect holds it, as fakenect's pacing does through a recording's gap).
+  bool lost_said_ = false;
+  bool flowing_ = false;
+  std::chrono::steady_clock::time_point last_posted_frame_;
 
   // Event-thread state.
   std::unique_ptr<Device> device_;
   bool replay_checked_ = false;
   std::string
-      replay_refused_;  // why fakenect's dump cannot be played; empty: it can (or no fakenect)
-  bool lost_reported_ = false;
+      replay_refused_;      // why fakenect's dump cannot be played; empty: it can (or no fakenect)
   bool streaming_ = false;  // a frame arrived since the last open
   std::chrono::steady_clock::time_point last_frame_;
   capture::DeviceClock clock_;

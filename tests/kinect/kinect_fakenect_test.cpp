@@ -240,6 +240,42 @@ TEST_F(FakenectTest, AnUnplugAndReturnIsLostThenFound) {
   EXPECT_GT(found_at - lost, 1500ms);
 }
 
+// A stall: fakenect sleeps inside process_events through a 3 s gap in the wall-clock times, as a
+// hung stream would hold libfreenect. The consumer is told `lost` once the stall timeout passes,
+// without waiting for libfreenect, and `found` with the first frame after the gap.
+TEST_F(FakenectTest, AStallIsLostWithinTheStallTimeoutThenFound) {
+  expect_fakenect();
+  capture::DumpWriter w(tmp_ / "dump");
+  for (int k = 0; k < 3; ++k)
+    w.add_depth(1.0 + k / 30.0, static_cast<std::uint32_t>(k),
+                std::vector<std::uint16_t>(capture::kDepthPixels, 700));
+  for (int k = 3; k < 6; ++k)
+    w.add_depth(4.0 + k / 30.0, static_cast<std::uint32_t>(k),
+                std::vector<std::uint16_t>(capture::kDepthPixels, 800));
+  w.finish();
+  play(tmp_ / "dump");
+  KinectOptions options;
+  options.stall_timeout = 1000ms;
+  KinectSource source(options);
+  std::vector<SourceEvent> events = drain(source, 10s);
+  const auto lost = std::chrono::steady_clock::now();
+  ASSERT_EQ(events.size(), 4u);
+  EXPECT_EQ(events.back().kind, SourceEvent::Kind::lost);
+  EXPECT_THAT(events.back().detail, ::testing::HasSubstr("no frame for 1000 ms"));
+  const auto last_frame = events[2].frame.arrival;
+  EXPECT_GE(lost - last_frame, 1000ms);
+  EXPECT_LT(lost - last_frame, 1800ms) << "the stall was said late";
+  std::vector<SourceEvent> after = drain(source, 10s);
+  ASSERT_EQ(after.size(), 5u);
+  EXPECT_EQ(after[0].kind, SourceEvent::Kind::found);
+  for (std::size_t k = 1; k < 4; ++k) {
+    ASSERT_EQ(after[k].kind, SourceEvent::Kind::frame);
+    EXPECT_EQ(after[k].frame.raw[0], 800);
+  }
+  EXPECT_EQ(after[4].kind, SourceEvent::Kind::lost);  // the dump's end, said once
+  EXPECT_THAT(after[4].detail, ::testing::HasSubstr("process_events"));
+}
+
 TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
   expect_fakenect();
   if (!fs::exists(openiss() / "INDEX.txt"))
