@@ -328,6 +328,13 @@ int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int
   const std::uintmax_t frame_bytes = 640 * 480 * 2 + 4096;
   check_free_space(out, static_cast<std::uintmax_t>(n) * frame_bytes);
   capture::DumpWriter writer(out, overwrite);
+  // The truth of the recording replaced goes with its frames: written only at the end, so a run
+  // killed midway leaves a shorter dump without truth, never new frames beside the old truth.
+  std::error_code ec;
+  std::filesystem::remove(out / "truth.csv", ec);
+  if (ec)
+    throw error_at((out / "truth.csv").string(),
+                   "cannot remove the replaced recording's truth: " + ec.message());
   const double wall0 = 1700000000.0;
   const std::uint32_t tick0 = 1000000;
   const capture::AccelSample accel = sim.accel();
