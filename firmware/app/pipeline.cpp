@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "firmware/app/text_image.hpp"
+#include "firmware/capture/sensor_model.hpp"
 #include "firmware/core/log.hpp"
 #include "firmware/deform/blend.hpp"
 
@@ -16,6 +17,9 @@ using Clock = std::chrono::steady_clock;
 
 // The installer view's picture: half the depth image's size, enough to judge the fit in a corner.
 constexpr double kOverlayScale = 0.5;
+// A depth frame with fewer of its pixels in the sensor's range holds nobody (a person at 4.5 m
+// covers about 3 % of the image; a real room, floor and walls, far more).
+constexpr double kSeenAtLeast = 0.01;
 }  // namespace
 
 PipelineOptions pipeline_options(const config::Appliance& appliance) {
@@ -229,15 +233,20 @@ void Pipeline::run() {
     const double dt = std::chrono::duration<double>(now - last_step).count();
     const capture::DepthFrame* frame = nullptr;
     const Skeleton* skeleton = &nobody_;
+    bool blind = false;
     switch (ev.kind) {
       case capture::SourceEvent::Kind::frame: {
         if (!kinect_present_) log::info("kinect: frames are coming");
         kinect_present_ = true;
         frame = &ev.frame;
         const tracking::TrackResult& r = stage_.tracker->track(ev.frame);
-        skeleton = &r.skeleton;
+        // Next to nothing in the sensor's range (covered, blinded, garbage): nobody can be there,
+        // so the tracker's hold of a visitor through an occlusion (1.5 s) is not waited out and
+        // attract mode comes after lost_seconds.
+        blind = capture::in_range_fraction(ev.frame.mm) < kSeenAtLeast;
+        skeleton = blind ? &nobody_ : &r.skeleton;
         tracked_ = Clock::now();
-        if (r.skeleton.tracked) last_user_ = now;
+        if (r.skeleton.tracked && !blind) last_user_ = now;
         if (installer_view_) {
           tracking::draw_overlay(ev.frame, r, nullptr, overlay_, kOverlayScale);
           char caption[96];
@@ -248,6 +257,7 @@ void Pipeline::run() {
           draw_text(overlay_.rgb, overlay_.width, overlay_.height, 6, 6, caption, 2, white);
           ++overlay_version_;
         }
+        if (blind) stage_.tracker->reset();  // after the overlay: it reads the tracker's labels
         break;
       }
       case capture::SourceEvent::Kind::lost:

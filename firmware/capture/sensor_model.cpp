@@ -43,6 +43,13 @@ void disparity_to_mm(std::span<const std::uint16_t> raw, std::span<std::uint16_t
   for (std::size_t i = 0; i < raw.size() && i < mm.size(); ++i) mm[i] = t[raw[i] & 2047];
 }
 
+double in_range_fraction(std::span<const std::uint16_t> mm) {
+  if (mm.empty()) return 0;
+  std::size_t seen = 0;
+  for (const std::uint16_t z : mm) seen += z >= kMinRangeMm && z <= kMaxRangeMm;
+  return static_cast<double>(seen) / static_cast<double>(mm.size());
+}
+
 double axial_noise_sigma_mm(double z_mm) {
   return 1.425e-6 * z_mm * z_mm;
 }

@@ -43,6 +43,11 @@ const DisparityTable& disparity_table();
 // raw (kDepthPixels) -> mm (kDepthPixels), 0 where there is no reading.
 void disparity_to_mm(std::span<const std::uint16_t> raw, std::span<std::uint16_t> mm);
 
+// The share of a frame's pixels with a depth in the sensor's range (kMinRangeMm .. kMaxRangeMm):
+// near 0 for a covered or blinded sensor and for garbage (all 0 is 300 mm, all 2047 no reading),
+// where nobody can be seen. mm: a frame's depths in millimetres (0: none).
+double in_range_fraction(std::span<const std::uint16_t> mm);
+
 // Axial noise (1 sigma, mm) at depth z_mm: 1.425e-6 z^2 (Khoshelham & Elberink 2012).
 double axial_noise_sigma_mm(double z_mm);
 

@@ -1,6 +1,7 @@
 #include "firmware/capture/sensor_model.hpp"
 
 #include <cmath>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -16,6 +17,21 @@ TEST(SensorModel, DisparityRoundTripsThroughDepth) {
   EXPECT_EQ(disparity_to_mm(kNoReading), 0);
   EXPECT_EQ(mm_to_disparity(0), kNoReading);
   EXPECT_EQ(mm_to_disparity(-5), kNoReading);
+}
+
+// Garbage and a covered sensor have (next to) nothing in range; a scene does.
+TEST(SensorModel, InRangeFractionOfGarbageAndOfAScene) {
+  std::vector<std::uint16_t> raw(kDepthPixels, 0), mm(kDepthPixels);
+  disparity_to_mm(raw, mm);
+  EXPECT_EQ(in_range_fraction(mm), 0) << "all 0 is " << mm[0] << " mm, nearer than the range";
+  raw.assign(kDepthPixels, kNoReading);
+  disparity_to_mm(raw, mm);
+  EXPECT_EQ(in_range_fraction(mm), 0);
+  raw.assign(kDepthPixels, mm_to_disparity(2000));
+  for (int i = 0; i < kDepthPixels / 4; ++i) raw[static_cast<std::size_t>(i)] = kNoReading;
+  disparity_to_mm(raw, mm);
+  EXPECT_DOUBLE_EQ(in_range_fraction(mm), 0.75);
+  EXPECT_EQ(in_range_fraction({}), 0);
 }
 
 TEST(SensorModel, QuantizationStepFollowsTheDisparityFormula) {
