@@ -18,7 +18,7 @@ if(MIMIC_HOST_TOOLS)  # the recording comes from `mimic simulate`
   endif()
   mimic_add_test(test_mimicd
     SOURCES mimicd_test.cpp
-    DEPS mimic_render mimic_core
+    DEPS mimic_render mimic_capture mimic_core
     LABELS ${mimicd_label}
     TIMEOUT 300)
   add_dependencies(test_mimicd mimicd mimic mimic_gpiod_standin sample_caches)

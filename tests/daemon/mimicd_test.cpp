@@ -7,7 +7,9 @@
 // recording (a lost device) turning to attract mode; SIGHUP with a bad config keeping the running
 // one; SIGTERM clean within a second; a bad config at start (exit 78); no GPIO chip or a busy
 // line (runs without buttons); a missing cache (baked into the state folder); a stalled thread
-// (no more watchdog pings).
+// (no more watchdog pings). Faults, each on a recording edited from the simulated visitor: the
+// Kinect unplugged and back, a stalled replay, a burst of frames, garbage frames; the display
+// absent at start or its backend failing.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -22,6 +24,8 @@
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -30,6 +34,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "firmware/capture/fakenect_dump.hpp"
 #include "firmware/core/atomic_file.hpp"
 #include "firmware/render/image.hpp"
 #include "firmware/render/image_compare.hpp"
@@ -257,6 +262,92 @@ std::vector<FrameRow> frames_csv(const fs::path& dir) {
   return rows;
 }
 
+// A recording made from another, entry by entry: each kept file hard-linked (no copy of 180 MB),
+// a replaced one written anew, every wall-clock time as the edit set it. Faults are edits: a gap
+// entry (the Kinect unplugged, fakenect_dump.hpp), a shift of the later wall-clock times (a stall,
+// or a return after an unplug), times 1 ms apart (a burst), frames of garbage.
+struct DumpEntry {
+  char type = 'd';
+  double wallclock = 0;
+  std::uint32_t timestamp = 0;
+  fs::path source;    // the file to link; empty: `bytes`
+  std::string bytes;  // the file's contents when `source` is empty
+};
+
+std::vector<DumpEntry> dump_entries(const fs::path& dir) {
+  std::vector<DumpEntry> out;
+  for (const capture::DumpEntry& e : capture::read_dump_index(dir).entries)
+    out.push_back({e.type, e.wallclock, e.timestamp, dir / e.file, {}});
+  return out;
+}
+
+// The position of depth frame k among `entries`.
+std::size_t depth_entry(const std::vector<DumpEntry>& entries, int k) {
+  for (std::size_t i = 0; i < entries.size(); ++i)
+    if (entries[i].type == 'd' && k-- == 0) return i;
+  ADD_FAILURE() << "no depth frame " << k;
+  return entries.size();
+}
+
+// Every entry from `from` on `seconds` later.
+void shift_from(std::vector<DumpEntry>& entries, std::size_t from, double seconds) {
+  for (std::size_t i = from; i < entries.size(); ++i) entries[i].wallclock += seconds;
+}
+
+void write_dump(const fs::path& dir, const std::vector<DumpEntry>& entries) {
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::string index;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const DumpEntry& e = entries[i];
+    // The position in the name keeps names apart when an edit gives two entries one time.
+    const std::string name =
+        capture::dump_file_name(e.type, e.wallclock, static_cast<std::uint32_t>(i));
+    if (!e.source.empty())
+      fs::create_hard_link(e.source, dir / name);
+    else
+      write_file_atomic(dir / name, e.bytes);
+    index += name + "\n";
+  }
+  write_file_atomic(dir / "INDEX.txt", index);
+  capture::validate_dump(dir);  // what the adapter checks before fakenect plays it
+}
+
+// Around a fault that starts with depth frame `k` (its sequence number): the time frames.csv shows
+// the last depth frame before it, and the first from it on (-1 when none). Presentation times: on
+// this machine's loaded llvmpipe a frame is drawn 150-700 ms after the one before.
+std::pair<double, double> around_frame(const std::vector<FrameRow>& rows, long k) {
+  double before = -1, from = -1;
+  for (const FrameRow& r : rows) {
+    if (r.from_depth && r.sequence < k) before = r.time_ms;
+    if (r.from_depth && r.sequence >= k && from < 0) from = r.time_ms;
+  }
+  return {before, from};
+}
+
+// The median time between presentations: a mode change made while a frame is being drawn shows
+// in the next one (on this loaded machine's llvmpipe 150-450 ms; on the board's GPU 33 ms).
+double median_interval(const std::vector<FrameRow>& rows) {
+  std::vector<double> v;
+  for (std::size_t i = 1; i < rows.size(); ++i) v.push_back(rows[i].time_ms - rows[i - 1].time_ms);
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+// The first row at or after `from` ms in `mode`; its time, or -1.
+double first_in_mode(const std::vector<FrameRow>& rows, double from, const std::string& mode) {
+  for (const FrameRow& r : rows)
+    if (r.time_ms >= from && r.mode == mode) return r.time_ms;
+  return -1;
+}
+
+std::size_t occurrences(const std::string& text, const std::string& what) {
+  std::size_t n = 0;
+  for (std::size_t at = 0; (at = text.find(what, at)) != std::string::npos; at += what.size()) ++n;
+  return n;
+}
+
 class MimicdTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -306,6 +397,31 @@ class MimicdTest : public ::testing::Test {
   static void replay(std::map<std::string, std::string>& env, const fs::path& recording) {
     env["FAKENECT_PATH"] = recording.string();
     env["LD_LIBRARY_PATH"] = std::string(MIMIC_FAKENECT_DIR) + ":" + env["LD_LIBRARY_PATH"];
+  }
+
+  // Replays `dump` in mimicd until its end (the second time the Kinect is said gone when
+  // `losses` is 2) and a second more, then stops it; its frames.csv rows. `notify` gets the
+  // socket's messages.
+  std::vector<FrameRow> run_replay(const fs::path& dump, Messages& notify, int losses = 1) {
+    const fs::path config = write_config();
+    auto env = environment(notify.path());
+    replay(env, dump);
+    const Daemon d = start({"--config", config.string(), "--state-dir", (dir_ / "state").string(),
+                            "--stats", (dir_ / "stats.json").string()},
+                           env, dir_ / "mimicd.log");
+    const double ready = notify.wait_for("READY=1", 90s);
+    EXPECT_GE(ready, 0) << read(d.log);
+    double after = ready;
+    for (int k = 0; k < losses && after >= 0; ++k) {
+      const double visitor = notify.wait_for("a visitor", 60s, after);
+      EXPECT_GE(visitor, 0) << "loss " << k << ":\n" << read(d.log);
+      after = visitor < 0 ? -1 : notify.wait_for("no Kinect", 60s, visitor);
+      EXPECT_GE(after, 0) << "loss " << k << ":\n" << read(d.log);
+    }
+    std::this_thread::sleep_for(1s);
+    ::kill(d.pid, SIGTERM);
+    EXPECT_EQ(wait_exit(d.pid, 5s), 0) << "mimicd did not stop cleanly:\n" << read(d.log);
+    return frames_csv(dir_ / "frames");
   }
 
   fs::path dir_;
@@ -535,6 +651,188 @@ TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
   EXPECT_GE(published / seconds, 8) << stats;
 }
 
+// The Kinect unplugged while a visitor is followed, and plugged back 3 s later (a gap entry, then
+// the rest of the recording 3 s later: fakenect_dump.hpp): attract mode within a second of the
+// loss, the visitor followed again within two seconds of the return, and one journal line for
+// each change (lost, nobody, found, a visitor), as for the dump's end.
+TEST_F(MimicdTest, AnUnplugAndReturnAttractsThenFollowsAgain) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  std::vector<DumpEntry> entries = dump_entries(rec);
+  const std::size_t unplug = depth_entry(entries, 150);  // 5 s in, the visitor followed
+  shift_from(entries, unplug, 3.0);
+  entries.insert(entries.begin() + static_cast<std::ptrdiff_t>(unplug),
+                 DumpEntry{'a', entries[unplug - 1].wallclock + 0.001, 0, {}, {}});
+  write_dump(dir_ / "dump", entries);
+  Messages notify(dir_ / "notify");
+  const std::vector<FrameRow> rows = run_replay(dir_ / "dump", notify, 2);
+  ASSERT_FALSE(rows.empty());
+  const auto [lost, back] = around_frame(rows, 150);
+  ASSERT_GE(lost, 0);
+  ASSERT_GE(back, 0) << "no frame after the return";
+  const double attract = first_in_mode(rows, lost, "attract");
+  ASSERT_GE(attract, 0);
+  EXPECT_LT(attract, back) << "no attract mode while the Kinect was gone";
+  EXPECT_LE(attract - lost, 1000 + median_interval(rows))
+      << "attract mode more than a second after the unplug";
+  for (const FrameRow& r : rows)
+    if (r.time_ms >= attract && r.time_ms < back) {
+      EXPECT_EQ(r.mode, "attract") << r.file;
+    }
+  const double followed = first_in_mode(rows, back, "tracking");
+  ASSERT_GE(followed, 0) << "the visitor was not followed after the return";
+  EXPECT_LE(followed - back, 2000) << "followed more than two seconds after the return";
+  // STATUS said so; the journal once per change: lost twice (the unplug, the dump's end), found
+  // once, the visitor in front and gone twice each.
+  EXPECT_GE(notify.count("no Kinect"), 2);
+  const std::string log = read(dir_ / "mimicd.log");
+  EXPECT_EQ(occurrences(log, "kinect: lost ("), 2u) << log;
+  EXPECT_EQ(occurrences(log, "kinect: found again: the first Kinect delivers frames"), 1u) << log;
+  EXPECT_EQ(occurrences(log, "a visitor in front"), 2u) << log;
+  EXPECT_EQ(occurrences(log, "nobody in front"), 2u) << log;
+}
+
+// The replay stalls (no frame for 6 s, three times the adapter's stall timeout; fakenect waits
+// inside process_events as a hung USB stream would): attract mode within a second, the Kinect said
+// gone after the stall timeout, the visitor followed again within two seconds of the frames'
+// return, no crash. (A minute's stall is the same path with a longer wait: the adapter's judgement
+// is FakenectTest.AStallIsLostWithinTheStallTimeoutThenFound, and nothing counts the stall's
+// length; a 60 s wait would only add a minute to CI.)
+TEST_F(MimicdTest, AStalledReplayAttractsThenFollowsAgain) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  std::vector<DumpEntry> entries = dump_entries(rec);
+  shift_from(entries, depth_entry(entries, 150), 6.0);
+  write_dump(dir_ / "dump", entries);
+  Messages notify(dir_ / "notify");
+  const std::vector<FrameRow> rows = run_replay(dir_ / "dump", notify, 2);
+  ASSERT_FALSE(rows.empty());
+  const auto [stalled, back] = around_frame(rows, 150);
+  ASSERT_GE(stalled, 0);
+  ASSERT_GE(back, 0) << "no frame after the stall";
+  EXPECT_GT(back - stalled, 4000) << "the stall is not in frames.csv";
+  const double attract = first_in_mode(rows, stalled, "attract");
+  ASSERT_GE(attract, 0);
+  EXPECT_LE(attract - stalled, 1000 + median_interval(rows))
+      << "attract mode more than a second into the stall";
+  for (const FrameRow& r : rows)
+    if (r.time_ms >= attract && r.time_ms < back) {
+      EXPECT_EQ(r.mode, "attract") << r.file;
+    }
+  const double followed = first_in_mode(rows, back, "tracking");
+  ASSERT_GE(followed, 0) << "the visitor was not followed after the stall";
+  EXPECT_LE(followed - back, 2000);
+  // Said as the Kinect gone once the adapter's stall timeout (2 s) passed, though fakenect holds
+  // its event thread, and found again with the frames; once each.
+  EXPECT_GE(notify.count("no Kinect"), 2) << "STATUS did not say the stall";
+  const std::string log = read(dir_ / "mimicd.log");
+  EXPECT_EQ(occurrences(log, "kinect: lost (no frame for 2000 ms)"), 1u) << log;
+  EXPECT_EQ(occurrences(log, "kinect: found again"), 1u) << log;
+  EXPECT_EQ(occurrences(log, "kinect: lost ("), 2u) << log;  // and the dump's end
+}
+
+// 150 frames (5 s of the recording) 1 ms apart: the newest frame wins (the adapter's one-frame
+// queue, LatestSlot), no frame is shown twice, the render keeps its rate through the burst and
+// the visitor is followed after it.
+TEST_F(MimicdTest, ABurstOfFramesLeavesNoBacklog) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  std::vector<DumpEntry> entries = dump_entries(rec);
+  const std::size_t from = depth_entry(entries, 90), to = depth_entry(entries, 240);
+  const double start = entries[from].wallclock, end = entries[to].wallclock;
+  for (std::size_t i = from; i < to; ++i)
+    entries[i].wallclock = start + 0.001 * static_cast<double>(i - from) / 2;  // a, d pairs
+  shift_from(entries, to, start + 0.001 * static_cast<double>(to - from) / 2 - end + 0.033);
+  write_dump(dir_ / "dump", entries);
+  Messages notify(dir_ / "notify");
+  const std::vector<FrameRow> rows = run_replay(dir_ / "dump", notify);
+  ASSERT_FALSE(rows.empty());
+  std::set<long> shown;
+  int twice = 0;
+  for (const FrameRow& r : rows)
+    if (r.from_depth) twice += !shown.insert(r.sequence).second;
+  EXPECT_EQ(twice, 0) << "a depth frame was shown twice";
+  // The sequence jumps over the burst (frames dropped, not queued): its frames arrived in well
+  // under a second, so at most a few of its 150 were shown.
+  std::size_t in_burst = 0;
+  for (const long q : shown) in_burst += q >= 90 && q < 240;
+  EXPECT_LT(in_burst, 60u) << "the burst was drawn frame by frame: a backlog";
+  // The render's rate (on this machine's llvmpipe, loaded by other builds, it drifts from 2 to
+  // 30 a second): the presentations about the burst (two intervals either side of its first
+  // frame shown) as far apart as the others, on average and at most.
+  long burst_row = -1;
+  for (std::size_t i = 0; i < rows.size(); ++i)
+    if (rows[i].from_depth && rows[i].sequence >= 90 && burst_row < 0)
+      burst_row = static_cast<long>(i);
+  ASSERT_GE(burst_row, 2);
+  std::vector<double> near, elsewhere;
+  for (std::size_t i = 1; i < rows.size(); ++i) {
+    const double interval = rows[i].time_ms - rows[i - 1].time_ms;
+    const long from_burst = static_cast<long>(i) - burst_row;
+    (from_burst >= -1 && from_burst <= 2 ? near : elsewhere).push_back(interval);
+  }
+  ASSERT_GE(elsewhere.size(), 4u);
+  std::sort(elsewhere.begin(), elsewhere.end());
+  const double median = elsewhere[elsewhere.size() / 2];
+  double mean_near = 0;
+  for (const double v : near) mean_near += v / static_cast<double>(near.size());
+  // The burst's 150 files, read by fakenect as fast as it can, take the CPU the render shares on
+  // two cores: seen 1.1 to 2.6 times the usual interval at load 8-10. A backlog or a stalled render
+  // would be seconds: no presentation more than 2 s (or four usual intervals) after the last.
+  EXPECT_LE(mean_near, 4 * median) << "the render slowed down in the burst";
+  EXPECT_LE(*std::max_element(near.begin(), near.end()), std::max(2000.0, 4 * median))
+      << "the render stalled in the burst";
+  EXPECT_GE(first_in_mode(rows, rows[static_cast<std::size_t>(burst_row)].time_ms, "tracking"), 0);
+  const std::string stats = read(dir_ / "stats.json");
+  EXPECT_GT(json_number(stats, "dropped_depth_frames"), 0) << stats;
+}
+
+// Frames of the right size holding garbage, a second each (all 0, all 2047 "no reading",
+// uniform random disparities), then an unreadable frame (an empty file: fakenect fails there),
+// then good frames again: no crash, attract mode within a second (nobody is in garbage), nobody
+// followed in the garbage, the visitor followed again within two seconds of the good frames.
+TEST_F(MimicdTest, CorruptFramesAttractThenTheVisitorIsFollowedAgain) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  std::vector<DumpEntry> entries = dump_entries(rec);
+  std::mt19937 random(13);
+  std::uniform_int_distribution<int> disparity(0, 2047);
+  for (int k = 120; k < 210; ++k) {
+    std::vector<std::uint16_t> raw(capture::kDepthPixels, k < 150 ? 0 : 2047);
+    if (k >= 180)
+      for (auto& v : raw) v = static_cast<std::uint16_t>(disparity(random));
+    DumpEntry& e = entries[depth_entry(entries, k)];
+    e.source.clear();
+    e.bytes = capture::depth_file_bytes(raw);
+  }
+  const std::size_t unreadable = depth_entry(entries, 210) - 1;  // before its a-*.dump
+  entries.insert(entries.begin() + static_cast<std::ptrdiff_t>(unreadable),
+                 DumpEntry{'a', entries[unreadable - 1].wallclock, 0, {}, {}});
+  write_dump(dir_ / "dump", entries);
+  Messages notify(dir_ / "notify");
+  const std::vector<FrameRow> rows = run_replay(dir_ / "dump", notify, 2);
+  ASSERT_FALSE(rows.empty());
+  // The garbage starts with depth frame 120 and ends at 210.
+  const double garbage = around_frame(rows, 120).first, good = around_frame(rows, 210).second;
+  ASSERT_GE(garbage, 0);
+  ASSERT_GE(good, 0);
+  // All 0 (300 mm: nearer than the sensor's range) holds nobody: attract mode within a second,
+  // though a visitor was followed (the tracker's 1.5 s hold through an occlusion is not waited
+  // out for a frame with next to nothing in range; random garbage right after a visitor would be
+  // held, it comes here when nobody is followed).
+  const double attract = first_in_mode(rows, garbage, "attract");
+  ASSERT_GE(attract, 0);
+  EXPECT_LE(attract - garbage, 1000 + median_interval(rows))
+      << "attract mode more than a second into the garbage";
+  int followed_in_garbage = 0;
+  for (const FrameRow& r : rows)
+    followed_in_garbage += r.time_ms >= attract && r.time_ms < good && r.mode == "tracking";
+  EXPECT_EQ(followed_in_garbage, 0) << "someone followed in garbage";
+  const double followed = first_in_mode(rows, good, "tracking");
+  ASSERT_GE(followed, 0) << "the visitor was not followed after the garbage";
+  EXPECT_LE(followed - good, 2000);
+}
+
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
   const fs::path config = write_config("[kinect]\ntilt = 90\n");
   Messages notify(dir_ / "notify");
@@ -621,32 +919,103 @@ TEST_F(MimicdTest, WithoutADisplayReadyComesOnceTheDisplayIsFoundMissing) {
   EXPECT_THAT(read(d.log), HasSubstr("no-such-card"));
 }
 
-TEST_F(MimicdTest, AStalledThreadStopsTheWatchdogPings) {
+// A KMS card that is not there at start, then a path that appears but is no card: the kiosk
+// runs without a display (READY, pings), retries with back-off and finds the path at a retry;
+// each state said once in the journal, however many retries.
+TEST_F(MimicdTest, ADisplayPathAppearingLaterIsTriedAndSaidOnce) {
+  std::string text = read(write_config());
+  const fs::path card = dir_ / "card0";
+  const std::string surfaceless = "backend = \"surfaceless\"";
+  text.replace(text.find(surfaceless), surfaceless.size(),
+               "backend = \"kms\"\ndevice = \"" + card.string() + "\"");
+  const std::string frames = "frames_dir = \"frames\"\n";
+  text.erase(text.find(frames), frames.size());
+  write_file_atomic(dir_ / "mimic.toml", text);
+  Messages notify(dir_ / "notify");
+  const Daemon d = start({"--config", (dir_ / "mimic.toml").string()}, environment(notify.path()),
+                         dir_ / "mimicd.log");
+  const double ready = notify.wait_for("READY=1", 90s);
+  ASSERT_GE(ready, 0) << read(d.log);
+  // Retries at 1, 3 and 7 s after the first attempt: the path appears between two of them.
+  std::this_thread::sleep_for(2s);
+  write_file_atomic(card, "not a DRM card");
+  const auto end = Clock::now() + 20s;
+  while (Clock::now() < end && read(d.log).find("not a KMS") == std::string::npos)
+    std::this_thread::sleep_for(50ms);
+  std::this_thread::sleep_for(kWatchdogPeriod);  // more retries, nothing more to say
+  const double now = notify.since_start();
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0);
+  const std::string log = read(d.log);
+  EXPECT_EQ(occurrences(log, "cannot open the DRM card"), 1u) << log;
+  EXPECT_EQ(occurrences(log, "not a KMS (mode-setting) device"), 1u) << log;
+  EXPECT_EQ(occurrences(log, "display: none ("), 2u) << log;
+  EXPECT_GE(notify.count("WATCHDOG=1", ready, now), 1) << log;
+  EXPECT_THAT(notify.all().front().second, HasSubstr("no display"));
+}
+
+// The offscreen backend failing (EGL finds no driver: glvnd pointed at no vendor): the kiosk
+// runs without a display, says so once, keeps retrying and pinging, and stops cleanly.
+TEST_F(MimicdTest, TheSurfacelessBackendFailingIsSaidOnce) {
   const fs::path config = write_config();
   Messages notify(dir_ / "notify");
   auto env = environment(notify.path());
-  env["MIMIC_STALL"] = "render:4";  // 4 s after its first frame, when READY goes
+  env["__EGL_VENDOR_LIBRARY_FILENAMES"] = (dir_ / "no-vendor.json").string();
   const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
   const double ready = notify.wait_for("READY=1", 90s);
   ASSERT_GE(ready, 0) << read(d.log);
-  // The stall judged (the render thread still for half the period)...
+  EXPECT_THAT(notify.all().front().second, HasSubstr("no display")) << read(d.log);
+  std::this_thread::sleep_for(kWatchdogPeriod + 2s);  // retries at 1, 3, 7 s
+  const double now = notify.since_start();
+  ::kill(d.pid, SIGTERM);
+  EXPECT_EQ(wait_exit(d.pid, 5s), 0);
+  const std::string log = read(d.log);
+  EXPECT_EQ(occurrences(log, "display: none ("), 1u) << log;
+  EXPECT_GE(notify.count("WATCHDOG=1", ready, now), 1) << log;
+}
+
+// A thread hung on purpose (MIMIC_STALL=THREAD:SECONDS): the daemon judges it stalled and pings
+// the watchdog no more, so systemd restarts it. Seconds after READY until it is judged.
+double expect_a_stall_stops_the_pings(const fs::path& dir, const fs::path& config,
+                                      std::map<std::string, std::string> env,
+                                      const std::string& stall, const std::string& thread) {
+  env["MIMIC_STALL"] = stall;
+  Messages notify(dir / "notify");
+  env["NOTIFY_SOCKET"] = notify.path().string();
+  const Daemon d = start({"--config", config.string()}, env, dir / "mimicd.log");
+  const double ready = notify.wait_for("READY=1", 90s);
+  EXPECT_GE(ready, 0) << read(d.log);
+  // The stall judged (the thread still for half the period)...
   double stuck = -1;
-  for (const auto end = Clock::now() + 60s; stuck < 0 && Clock::now() < end;) {
-    if (read(d.log).find("the render thread has not moved") != std::string::npos)
+  for (const auto end = Clock::now() + 60s; ready >= 0 && stuck < 0 && Clock::now() < end;) {
+    if (read(d.log).find("the " + thread + " thread has not moved") != std::string::npos)
       stuck = notify.since_start();
     else
       std::this_thread::sleep_for(20ms);
   }
-  ASSERT_GE(stuck, 0) << read(d.log);
+  EXPECT_GE(stuck, 0) << read(d.log);
   // ... then a whole period watched.
   std::this_thread::sleep_for(kWatchdogPeriod);
   const double now = notify.since_start();
   ::kill(d.pid, SIGTERM);
   EXPECT_EQ(wait_exit(d.pid, 5s), 0);
-  EXPECT_GT(stuck - ready, 4) << "judged stalled before the stall";
-  // Pings while both threads moved, none once the render thread stalled.
+  // Pings while both threads moved, none once the thread stalled.
   EXPECT_GE(notify.count("WATCHDOG=1", ready, stuck), 1);
   EXPECT_EQ(notify.count("WATCHDOG=1", stuck, now), 0) << read(d.log);
+  return stuck - ready;
+}
+
+TEST_F(MimicdTest, AStalledThreadStopsTheWatchdogPings) {
+  // 4 s after its first frame, when READY goes.
+  const double judged = expect_a_stall_stops_the_pings(
+      dir_, write_config(), environment(dir_ / "unused"), "render:4", "render");
+  EXPECT_GT(judged, 4) << "judged stalled before the stall";
+}
+
+// The frame thread's hang too (its clock starts with the thread, before READY).
+TEST_F(MimicdTest, AStalledFrameThreadStopsTheWatchdogPings) {
+  expect_a_stall_stops_the_pings(dir_, write_config(), environment(dir_ / "unused"), "frame:10",
+                                 "frame");
 }
 
 }  // namespace
