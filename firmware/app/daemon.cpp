@@ -439,6 +439,7 @@ int run_daemon(const DaemonOptions& options) {
         if (r.appliance.display.backend != appliance.display.backend ||
             r.appliance.display.width != appliance.display.width ||
             r.appliance.display.height != appliance.display.height ||
+            r.appliance.display.samples != appliance.display.samples ||
             r.appliance.display.device != appliance.display.device ||
             r.appliance.display.frames_dir != appliance.display.frames_dir ||
             r.appliance.display.hint != appliance.display.hint)

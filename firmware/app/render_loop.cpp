@@ -111,7 +111,9 @@ void RenderLoop::run() {
     if (!surface) {
       try {
         surface = open_surface();
-        renderer = std::make_unique<render::Renderer>(*surface);
+        render::RendererOptions options;
+        options.samples = display_.samples;
+        renderer = std::make_unique<render::Renderer>(*surface, options);
         drawn_key = 0;
         log::info("display: {}", surface->describe());
         last_problem.clear();

@@ -683,7 +683,7 @@ void read_buttons(Reader& r, const toml::table& t, Buttons& b) {
 
 void read_display(Reader& r, const toml::table& t, Display& d) {
   r.only_keys(t,
-              {"backend", "device", "width", "height", "fps", "hint", "installer_view",
+              {"backend", "device", "width", "height", "fps", "samples", "hint", "installer_view",
                "frames_dir", "frames_every"},
               "[display]");
   if (auto v = r.string(t, "backend", false, "[display]")) {
@@ -698,6 +698,7 @@ void read_display(Reader& r, const toml::table& t, Display& d) {
   if (auto v = r.integer(t, "height", 64, 8192, false, "[display]"))
     d.height = static_cast<int>(*v);
   if (auto v = r.integer(t, "fps", 1, 240, false, "[display]")) d.fps = static_cast<int>(*v);
+  if (auto v = r.integer(t, "samples", 0, 16, false, "[display]")) d.samples = static_cast<int>(*v);
   if (auto v = r.boolean(t, "hint")) d.hint = *v;
   if (auto v = r.boolean(t, "installer_view")) d.installer_view = *v;
   if (auto p = r.path(t, "frames_dir", false, "[display]")) {

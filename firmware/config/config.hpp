@@ -206,6 +206,9 @@ struct Display {
   std::string device = "/dev/dri/card0";
   int width = 1280, height = 720;
   int fps = 30;
+  // Multisampling of the character's edges (0: none). Nearly free on a board's tiled GPU; on a
+  // CPU rasterizer (llvmpipe) the largest share of a frame.
+  int samples = 4;
   bool hint = true;             // attract mode shows a short "step in" hint on screen
   bool installer_view = false;  // the installer view is on from the start
   // surfaceless only: every `frames_every`-th frame is written to this folder as a PNG, so a run

@@ -179,8 +179,10 @@ void Renderer::State::init_gl() {
   overlay_program = link(shaders::overlay_vertex(), shaders::overlay_fragment(), "overlay");
   empty_vao = make_vertex_array();
   gl_ready = true;
-  log::debug("renderer: {} on {}, {}x multisampling", version,
-             reinterpret_cast<const char*>(glGetString(GL_RENDERER)), samples);
+  // At info: which rasterizer draws (a board's GPU, or Mesa's llvmpipe or softpipe on the CPU)
+  // is the first thing to know about a slow screen.
+  log::info("renderer: {} on {}, {}x multisampling", version,
+            reinterpret_cast<const char*>(glGetString(GL_RENDERER)), samples);
 }
 
 void Renderer::State::upload_character() {

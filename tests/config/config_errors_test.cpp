@@ -402,6 +402,8 @@ const Case kApplianceCases[] = {
     {"FramesDirNeedsSurfaceless", CHARACTER "[display]\nframes_dir = \"frames\"\n",
      "4:14: 'frames_dir' needs backend = \"surfaceless\" (frames are read back from the "
      "offscreen surface)"},
+    {"Samples", CHARACTER "[display]\nsamples = 32\n",
+     "4:11: 'samples' is 32 (expected an integer in [0, 16])"},
     {"FramesEvery", CHARACTER "[display]\nframes_every = 0\n",
      "4:16: 'frames_every' is 0 (expected an integer in [1, 1000])"},
     {"Hint", CHARACTER "[display]\nhint = 1\n", "4:8: 'hint' must be true or false"},
@@ -457,7 +459,7 @@ TEST(Appliance, ReadsTheKioskKeys) {
   const fs::path file = test::write_text(
       dir / "mimic.toml",
       "[[character]]\nfile = \"blob.toml\"\n"
-      "[display]\nbackend = \"surfaceless\"\nhint = false\ninstaller_view = true\n"
+      "[display]\nbackend = \"surfaceless\"\nsamples = 0\nhint = false\ninstaller_view = true\n"
       "frames_dir = \"frames\"\nframes_every = 3\n"
       "[tracking]\nx_min = -0.5\nx_max = 0.7\nz_min = 1\nz_max = 3\nmodel = \"forest.bin\"\n"
       "[buttons]\nchip = \"/dev/gpiochip1\"\nactive_low = false\nbias = \"pull_down\"\n"
@@ -468,6 +470,7 @@ TEST(Appliance, ReadsTheKioskKeys) {
   Diagnostics d;
   const Appliance a = read_appliance(file, options(), d);
   ASSERT_TRUE(d.ok()) << d.str();
+  EXPECT_EQ(a.display.samples, 0);
   EXPECT_FALSE(a.display.hint);
   EXPECT_TRUE(a.display.installer_view);
   EXPECT_EQ(a.display.frames_dir, dir / "frames");
