@@ -351,8 +351,13 @@ def collect_journal(m):
 def collect_threads(m):
     """mimicd's threads (state, kernel wait channel, CPU time) as out/mimicd-threads.txt: which
     one a stall or a slow frame is in (llvmpipe's workers, the render or the frame thread)."""
-    _, out, _ = m.agent.run("ps -L -o pid,tid,stat,wchan:24,time,comm -C mimicd", timeout=60,
-                            check=False)
+    # Per thread from /proc: its name (llvmpipe's workers name themselves), state, wait channel
+    # and user + system CPU in clock ticks (ps's TIME column rounds to seconds).
+    script = ('p=$(pidof mimicd) || exit 0; echo "tid comm state wchan utime stime"; '
+              'for t in /proc/$p/task/*; do '
+              'echo "${t##*/} $(cat $t/comm) $(cut -d" " -f3 $t/stat) $(cat $t/wchan) '
+              '$(cut -d" " -f14,15 $t/stat)"; done')
+    _, out, _ = m.agent.run(script, timeout=60, check=False)
     with open(os.path.join(m.args.out, "mimicd-threads.txt"), "w") as f:
         f.write(out)
     return f"{max(len(out.splitlines()) - 1, 0)} threads in mimicd-threads.txt"
