@@ -37,3 +37,11 @@ mimic_add_test(test_tracking_forest
   SOURCES forest_test.cpp
   DEPS mimic_tracking_training mimic_tracking mimic_simulate mimic_core)
 add_dependencies(test_tracking_forest samples)
+# Where the fit's error comes from, on the split's training side (what it may be tuned on): per
+# joint bias, depth against image-plane error, left/right swaps, hands in front of the torso.
+mimic_add_test(test_tracking_decomposition
+  SOURCES error_decomposition_test.cpp
+  DEPS mimic_tracking mimic_simulate mimic_capture mimic_core fmt::fmt
+  TIMEOUT 900
+  LABELS slow)
+add_dependencies(test_tracking_decomposition samples)
