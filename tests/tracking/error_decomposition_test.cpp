@@ -35,6 +35,7 @@ Eigen::Vector3d at(const TruthPerson& t, Index j) {
 
 struct JointErrors {
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
+  Eigen::Vector3d floor_bias = Eigen::Vector3d::Zero();  // floor axes: across, up, forward
   double along = 0, across = 0, error = 0;
   int frames = 0, within = 0, tracked = 0;
   double tracked_error = 0, inferred_error = 0;
@@ -58,6 +59,13 @@ void add_run(const test::SimulatedRun& run, Decomposition& d) {
   for (const TruthFrame& t : run.truth)
     for (const TruthPerson& p : t.people)
       if (p.person == 0) visitor[t.frame] = &p;
+  // The floor frame's axes as the fit's (floor.cpp): across is camera x laid on the floor.
+  Eigen::Vector3d forward = Eigen::Vector3d::UnitZ() - run.up.z() * run.up;
+  forward.normalize();
+  Eigen::Matrix3d to_floor;
+  to_floor.row(0) = run.up.cross(forward).transpose();
+  to_floor.row(1) = run.up.transpose();
+  to_floor.row(2) = forward.transpose();
   const std::pair<const char*, J> pairs[] = {{"hands", J::HandLeft},
                                              {"elbows", J::ElbowLeft},
                                              {"feet", J::FootLeft},
@@ -72,11 +80,15 @@ void add_run(const test::SimulatedRun& run, Decomposition& d) {
     d.facing_away += away;
     for (Index j = 0; j < static_cast<Index>(kJointCount); ++j)
       (away ? d.away_error : d.toward_error) += (at(r.skeleton, j) - at(t, j)).norm() / kJointCount;
+    // The per-joint figures and the swaps are over the frames facing the sensor: the fit takes
+    // a visitor facing it, and a back to it would read as a bias and a swap of every side.
+    if (away) continue;
     for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
       const Eigen::Vector3d e = at(r.skeleton, j) - at(t, j);
       const Eigen::Vector3d ray = at(t, j).normalized();
       JointErrors& s = d.joint[j];
       s.bias += e;
+      s.floor_bias += to_floor * e;
       s.along += e.dot(ray);
       s.across += (e - e.dot(ray) * ray).norm();
       s.error += e.norm();
@@ -118,7 +130,10 @@ void add_run(const test::SimulatedRun& run, Decomposition& d) {
 }
 
 void print(const Decomposition& d) {
-  std::printf("training-side decomposition over %d frames\n", d.frames);
+  std::printf(
+      "training-side decomposition over %d frames; per joint and swaps over the %d facing "
+      "the sensor\n",
+      d.frames, d.frames - d.facing_away);
   std::printf("  %-15s %6s %6s %6s %6s | %7s %7s | %6s %5s | %6s %6s %6s\n", "joint", "bias x", "y",
               "z", "mpjpe", "depth", "across", "pck", "", "trk", "e trk", "e inf");
   for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
@@ -131,9 +146,18 @@ void print(const Decomposition& d) {
                 s.tracked ? s.tracked_error / s.tracked : 0.0,
                 s.frames > s.tracked ? s.inferred_error / (s.frames - s.tracked) : 0.0);
   }
+  std::printf("  floor-frame bias (across, up, forward), mm, facing frames:\n");
+  for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
+    const JointErrors& s = d.joint[j];
+    if (s.frames == 0) continue;
+    const Eigen::Vector3d b = s.floor_bias / s.frames;
+    std::printf("    %-15s %6.0f %6.0f %6.0f\n", std::string(kJointNames[j]).c_str(), b.x(), b.y(),
+                b.z());
+  }
   for (const auto& [name, n] : d.swapped)
-    std::printf("  %-6s swapped (error drops > 100 mm exchanged): %d frames (%.3f)\n", name.c_str(),
-                n, d.frames ? static_cast<double>(n) / d.frames : 0.0);
+    std::printf(
+        "  %-6s swapped (error drops > 100 mm exchanged): %d frames (%.3f)\n", name.c_str(), n,
+        d.frames > d.facing_away ? static_cast<double>(n) / (d.frames - d.facing_away) : 0.0);
   std::printf(
       "  facing away (true left shoulder at +x): %d frames (%.3f), mpjpe %.0f; facing: %.0f\n",
       d.facing_away, d.frames ? static_cast<double>(d.facing_away) / d.frames : 0.0,
@@ -173,7 +197,7 @@ Decomposition TrainingSide::all_;
 
 TEST_F(TrainingSide, DecomposesEveryJoint) {
   ASSERT_GT(all_.frames, 100);
-  for (const JointErrors& s : all_.joint) EXPECT_EQ(s.frames, all_.frames);
+  for (const JointErrors& s : all_.joint) EXPECT_EQ(s.frames, all_.frames - all_.facing_away);
 }
 
 }  // namespace

@@ -20,6 +20,7 @@ struct SimulatedRun {
   std::vector<FrameRecord> records;
   std::vector<TruthFrame> truth;
   TrackReport report;
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();  // camera axes, from the accelerometer
 };
 
 // Frame numbers are index * 100000 + k, user ids offset by index * 1000, so several runs can be
@@ -36,6 +37,7 @@ inline SimulatedRun track_simulated(const simulate::RecordingSpec& rec,
   capture::DepthFrame frame;
   frame.mm.resize(capture::kDepthPixels);
   frame.gravity = capture::gravity_from_accel(sim.accel());
+  if (frame.gravity.norm() > 0) run.up = -frame.gravity.normalized();
   for (int k = 0; k < sim.frame_count(); ++k) {
     sim.render(k, f);
     frame.raw = f.raw;
