@@ -64,6 +64,46 @@ std::int32_t walk_back(const ExtremityScratch& s, std::int32_t tip, double lengt
   return i;
 }
 
+// Where the joints lie from where this detector puts them (Shotton et al. 2011 push each part's
+// mode back by a learned per-part offset, Sec. 4 there): per joint the mean of (truth - fit), in
+// the floor frame (across for a right-side joint, the left side mirrored; up; forward, away from
+// the sensor), measured by tests/tracking/error_decomposition_test.cpp on the split's training
+// recordings 0..23, frames facing the sensor, symmetrized left/right, one pass (a second
+// over-corrects: the bone constraints hand part of each offset to the neighbours). Table
+// version 1; the test checks the residual stays small, so re-measure it when the detector
+// changes. Feet and ankles sit lower than the lowest cells kept above the floor; the torso's
+// joints deeper than its axis. Withheld: the elbows' across and up (66 and 33 mm) and the
+// shoulder centre's up (-39 mm), which moved the real openiss-standing recording's tracked
+// joints off the user's silhouette (inside_silhouette 0.941 with them, 0.952 without).
+constexpr std::array<std::array<double, 3>, kJointCount> kJointOffsetMm = {{
+    {0, -6, 34},     // HipCenter
+    {0, -10, 29},    // Spine
+    {0, 0, -24},     // ShoulderCenter
+    {0, -3, 17},     // Head
+    {0, -13, -20},   // ShoulderLeft
+    {0, 0, 10},      // ElbowLeft
+    {0, 4, -42},     // WristLeft
+    {-10, -3, -51},  // HandLeft
+    {0, -13, -20},   // ShoulderRight
+    {0, 0, 10},      // ElbowRight
+    {0, 4, -42},     // WristRight
+    {-10, -3, -51},  // HandRight
+    {20, 7, 36},     // HipLeft
+    {7, 16, -16},    // KneeLeft
+    {-10, -76, 33},  // AnkleLeft
+    {-4, -64, 0},    // FootLeft
+    {20, 7, 36},     // HipRight
+    {7, 16, -16},    // KneeRight
+    {-10, -76, 33},  // AnkleRight
+    {-4, -64, 0},    // FootRight
+}};
+
+constexpr double kLowestMm = 55;
+
+bool left_side(Index j) {
+  return kJointMirror[j] > j;
+}
+
 }  // namespace
 
 void make_extremity_scratch(ExtremityScratch& s) {
@@ -192,6 +232,20 @@ void extremity_proposals(const UserPoints& user, const BodyModel& model, Extremi
   set(J::ShoulderRight, on_axis(sc, 0.105 * S), 0.4f);
   set(J::HipLeft, on_axis(0.51 * S, -0.06 * S), 0.4f);
   set(J::HipRight, on_axis(0.51 * S, 0.06 * S), 0.4f);
+  // The learned offsets, from the floor frame to the camera's.
+  for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
+    if (!(out[j].confidence > 0)) continue;
+    const std::array<double, 3>& o = kJointOffsetMm[j];
+    const Eigen::Vector3d floor_offset(left_side(j) ? -o[0] : o[0], o[1], o[2]);
+    Eigen::Vector3d q = F.to_floor(out[j].position) + floor_offset;
+    // Not below the lowest cells the segmentation keeps over the floor (its floor margin, 40 mm):
+    // a foot pushed under them would no longer lie on the user's silhouette, and its state
+    // would say inferred while it is seen.
+    if (kJointParent[j] != 0 && kJointParent[kJointParent[j]] != 0 && q.y() < kLowestMm &&
+        q.y() < F.to_floor(out[j].position).y())
+      q.y() = std::min(kLowestMm, F.to_floor(out[j].position).y());
+    out[j].position = F.to_camera(q);
+  }
 }
 
 }  // namespace mimic::tracking

@@ -64,8 +64,8 @@ constexpr double kTargetConfidentWrong = 0.01;
 
 TEST_F(HeldOut, MeanJointErrorAndPck_KnownLimit) {
   ASSERT_TRUE(all_.mpjpe_mm && all_.pck_10cm);
-  EXPECT_LE(*all_.mpjpe_mm, 180);   // measured 171.2
-  EXPECT_GE(*all_.pck_10cm, 0.40);  // measured 0.429
+  EXPECT_LE(*all_.mpjpe_mm, 175);   // measured 166.1
+  EXPECT_GE(*all_.pck_10cm, 0.47);  // measured 0.494
   if (*all_.mpjpe_mm > kTargetMpjpeMm || *all_.pck_10cm < kTargetPck)
     std::printf("KNOWN LIMIT: mpjpe %.1f mm (target <= %.0f), pck_10cm %.3f (target >= %.2f)\n",
                 *all_.mpjpe_mm, kTargetMpjpeMm, *all_.pck_10cm, kTargetPck);
@@ -73,12 +73,12 @@ TEST_F(HeldOut, MeanJointErrorAndPck_KnownLimit) {
 
 TEST_F(HeldOut, HeadHandsAndFeet_KnownLimit) {
   ASSERT_TRUE(all_.per_joint);
-  // The level measured for each (head 0.752, hands 0.275 / 0.280, feet 0.328 / 0.407), less 0.03.
-  const std::pair<Joint, double> floors[] = {{Joint::Head, 0.72},
-                                             {Joint::HandLeft, 0.245},
-                                             {Joint::HandRight, 0.25},
-                                             {Joint::FootLeft, 0.30},
-                                             {Joint::FootRight, 0.377}};
+  // The level measured for each (head 0.742, hands 0.289 / 0.282, feet 0.399 / 0.501), less 0.03.
+  const std::pair<Joint, double> floors[] = {{Joint::Head, 0.71},
+                                             {Joint::HandLeft, 0.259},
+                                             {Joint::HandRight, 0.252},
+                                             {Joint::FootLeft, 0.369},
+                                             {Joint::FootRight, 0.471}};
   for (const auto& [j, floor] : floors) {
     const double pck = (*all_.per_joint)[static_cast<std::size_t>(index(j))].pck_10cm;
     const std::string name(kJointNames[static_cast<std::size_t>(index(j))]);
@@ -101,7 +101,7 @@ TEST_F(HeldOut, AcquiredWithinFiveFramesAndFollowedWhileInView) {
 
 TEST_F(HeldOut, ConfidentWrongJoints_KnownLimit) {
   ASSERT_TRUE(all_.confident_wrong);
-  EXPECT_LE(*all_.confident_wrong, 0.28);  // measured 0.260
+  EXPECT_LE(*all_.confident_wrong, 0.27);  // measured 0.251
   if (*all_.confident_wrong > kTargetConfidentWrong)
     std::printf("KNOWN LIMIT: %.3f of confident joints wrong (target <= %.2f)\n",
                 *all_.confident_wrong, kTargetConfidentWrong);

@@ -200,5 +200,25 @@ TEST_F(TrainingSide, DecomposesEveryJoint) {
   for (const JointErrors& s : all_.joint) EXPECT_EQ(s.frames, all_.frames - all_.facing_away);
 }
 
+// The extremities' learned offsets (extremities.cpp, kJointOffsetMm) hold: no joint they correct
+// keeps a floor-frame bias beyond 70 mm in any axis on the training side (the elbows' across and
+// up offsets are withheld there, for the real recording's sake, so the elbows are not checked)
+// (over the first 24 recordings, before them: ankles 79 mm too high, elbows 72 mm too near the
+// body's middle; after: at most 65 mm, the knees' height, which the bone lengths hand on from the
+// ankles). With other recordings than the default 12 the figures differ, so it is checked at the
+// default only.
+TEST_F(TrainingSide, NoLargeBiasLeft) {
+  if (recording_count() != 12) GTEST_SKIP() << "checked over the default 12 recordings";
+  for (Index j = 0; j < static_cast<Index>(kJointCount); ++j) {
+    if (j == static_cast<Index>(index(J::ElbowLeft)) ||
+        j == static_cast<Index>(index(J::ElbowRight)))
+      continue;
+    const JointErrors& s = all_.joint[j];
+    ASSERT_GT(s.frames, 0);
+    const Eigen::Vector3d b = s.floor_bias / s.frames;
+    EXPECT_LE(b.cwiseAbs().maxCoeff(), 70) << kJointNames[j] << ": " << b.transpose();
+  }
+}
+
 }  // namespace
 }  // namespace mimic::tracking
