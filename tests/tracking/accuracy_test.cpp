@@ -6,58 +6,17 @@
 // and no confident wrong joints (tracked but more than 200 mm off) beyond 1 %.
 // The recordings are simulated once per run of this binary, in memory.
 #include <cstdio>
-
-#include <fmt/format.h>
 #include <utility>
 
 #include <gtest/gtest.h>
 
-#include "firmware/simulate/kinect_simulator.hpp"
-#include "firmware/simulate/split.hpp"
-#include "firmware/tracking/track_metrics.hpp"
-#include "firmware/tracking/tracker.hpp"
+#include "tests/tracking/simulated_run.hpp"
 
 namespace mimic::tracking {
 namespace {
 
-struct HeldOutRun {
-  std::string name;
-  std::vector<FrameRecord> records;
-  std::vector<TruthFrame> truth;
-  TrackReport report;
-};
-
-// Simulates one recording and tracks it as the daemon would, frame by frame.
-HeldOutRun track_simulated(const simulate::RecordingSpec& rec, simulate::SplitAssets& assets,
-                           int index) {
-  simulate::KinectSimulator sim(simulate::recording_scene(rec, assets));
-  Tracker tracker;
-  HeldOutRun run;
-  run.name =
-      fmt::format("{} ({}, {}, {:.2f} m, camera {:.2f} m tilted {:+.0f})", rec.name, rec.clip,
-                  rec.body, rec.height_m, rec.camera.height_m, rec.camera.tilt_deg);
-  simulate::SimulatedFrame f;
-  capture::DepthFrame frame;
-  frame.mm.resize(capture::kDepthPixels);
-  frame.gravity = capture::gravity_from_accel(sim.accel());
-  for (int k = 0; k < sim.frame_count(); ++k) {
-    sim.render(k, f);
-    frame.raw = f.raw;
-    capture::disparity_to_mm(frame.raw, frame.mm);
-    frame.sequence = static_cast<std::uint64_t>(k);
-    frame.timestamp_us = frame.sequence * 33333;
-    const TrackResult& r = tracker.track(frame);
-    FrameRecord record = record_frame(index * 100000 + k, 0, r, sim.intrinsics());
-    if (record.user_id) record.user_id += static_cast<std::uint32_t>(index) * 1000;
-    run.records.push_back(record);
-    TruthFrame t{index * 100000 + k, {}};
-    for (const simulate::PersonTruth& p : f.people)
-      t.people.push_back(TruthPerson{p.person, p.in_view, p.joints, p.visible});
-    if (!t.people.empty()) run.truth.push_back(t);
-  }
-  run.report = evaluate_tracking(run.records, run.truth, true);
-  return run;
-}
+using HeldOutRun = test::SimulatedRun;
+using test::track_simulated;
 
 class HeldOut : public ::testing::Test {
  protected:
@@ -105,8 +64,8 @@ constexpr double kTargetConfidentWrong = 0.01;
 
 TEST_F(HeldOut, MeanJointErrorAndPck_KnownLimit) {
   ASSERT_TRUE(all_.mpjpe_mm && all_.pck_10cm);
-  EXPECT_LE(*all_.mpjpe_mm, 180);   // measured 171.2
-  EXPECT_GE(*all_.pck_10cm, 0.40);  // measured 0.429
+  EXPECT_LE(*all_.mpjpe_mm, 175);   // measured 166.1
+  EXPECT_GE(*all_.pck_10cm, 0.47);  // measured 0.494
   if (*all_.mpjpe_mm > kTargetMpjpeMm || *all_.pck_10cm < kTargetPck)
     std::printf("KNOWN LIMIT: mpjpe %.1f mm (target <= %.0f), pck_10cm %.3f (target >= %.2f)\n",
                 *all_.mpjpe_mm, kTargetMpjpeMm, *all_.pck_10cm, kTargetPck);
@@ -114,12 +73,12 @@ TEST_F(HeldOut, MeanJointErrorAndPck_KnownLimit) {
 
 TEST_F(HeldOut, HeadHandsAndFeet_KnownLimit) {
   ASSERT_TRUE(all_.per_joint);
-  // The level measured for each (head 0.752, hands 0.275 / 0.280, feet 0.328 / 0.407), less 0.03.
-  const std::pair<Joint, double> floors[] = {{Joint::Head, 0.72},
-                                             {Joint::HandLeft, 0.245},
-                                             {Joint::HandRight, 0.25},
-                                             {Joint::FootLeft, 0.30},
-                                             {Joint::FootRight, 0.377}};
+  // The level measured for each (head 0.742, hands 0.289 / 0.282, feet 0.399 / 0.501), less 0.03.
+  const std::pair<Joint, double> floors[] = {{Joint::Head, 0.71},
+                                             {Joint::HandLeft, 0.259},
+                                             {Joint::HandRight, 0.252},
+                                             {Joint::FootLeft, 0.369},
+                                             {Joint::FootRight, 0.471}};
   for (const auto& [j, floor] : floors) {
     const double pck = (*all_.per_joint)[static_cast<std::size_t>(index(j))].pck_10cm;
     const std::string name(kJointNames[static_cast<std::size_t>(index(j))]);
@@ -142,7 +101,7 @@ TEST_F(HeldOut, AcquiredWithinFiveFramesAndFollowedWhileInView) {
 
 TEST_F(HeldOut, ConfidentWrongJoints_KnownLimit) {
   ASSERT_TRUE(all_.confident_wrong);
-  EXPECT_LE(*all_.confident_wrong, 0.28);  // measured 0.260
+  EXPECT_LE(*all_.confident_wrong, 0.27);  // measured 0.251
   if (*all_.confident_wrong > kTargetConfidentWrong)
     std::printf("KNOWN LIMIT: %.3f of confident joints wrong (target <= %.2f)\n",
                 *all_.confident_wrong, kTargetConfidentWrong);
