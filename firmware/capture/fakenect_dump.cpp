@@ -3,8 +3,10 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <system_error>
+#include <utility>
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -218,8 +220,14 @@ std::string accel_file_bytes(const AccelSample& a) {
 
 DumpIndex validate_dump(const fs::path& dir) {
   DumpIndex index = read_dump_index(dir);
+  // A long replay may list a short recording's files many times over under other names (hard
+  // links or symlinks: the soak test's 100,000 frames are 300 files); one file is the same bytes
+  // under every name, so it is read and checked once, not 61 GB for 100,000 entries.
+  std::set<std::pair<dev_t, ino_t>> checked;
   for (const DumpEntry& e : index.entries) {
     const fs::path p = dir / e.file;
+    struct stat st {};
+    if (::stat(p.c_str(), &st) == 0 && !checked.insert({st.st_dev, st.st_ino}).second) continue;
     if (e.type == 'd')
       read_depth_file(p);
     else if (e.type == 'r')

@@ -46,7 +46,8 @@ std::string depth_file_bytes(const std::vector<std::uint16_t>& raw);
 std::string rgb_file_bytes(const std::vector<std::uint8_t>& rgb);
 std::string accel_file_bytes(const AccelSample& a);
 
-// Validates every file a dump lists; returns its index. Throws on the first bad file.
+// Validates every file a dump lists; returns its index. Throws on the first bad file. A file
+// listed under several names (hard links, symlinks) is read once.
 DumpIndex validate_dump(const std::filesystem::path& dir);
 
 // Writes a dump as fakenect-record does. Every data file is written atomically (whole or not at

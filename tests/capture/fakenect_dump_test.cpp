@@ -118,6 +118,43 @@ TEST_F(DumpTest, DumpSourceGoesOnAfterADamagedFile) {
   EXPECT_EQ(source.next(std::chrono::milliseconds(10)).kind, SourceEvent::Kind::finished);
 }
 
+// A long replay made of a short recording's files listed again and again under new names (hard
+// links and symlinks, as the soak test makes 100,000 frames of 300): every entry is checked to
+// exist, each distinct file is read once, and a bad file is refused under whichever name.
+TEST_F(DumpTest, ValidatesALongDumpOfLinkedFiles) {
+  write_dump();
+  const DumpIndex short_index = read_dump_index(dir_);
+  std::string index;
+  constexpr int kEntries = 20000;
+  for (int k = 0; k < kEntries; ++k) {
+    const DumpEntry& e = short_index.entries[to_size(k % 6)];
+    const std::string name =
+        dump_file_name(e.type, 200.0 + k * 0.001, static_cast<std::uint32_t>(k));
+    if (k % 2)
+      fs::create_hard_link(dir_ / e.file, dir_ / name);
+    else
+      fs::create_symlink(e.file, dir_ / name);
+    index += name + "\n";
+  }
+  write_file_atomic(dir_ / "INDEX.txt", index);
+  const DumpIndex long_index = validate_dump(dir_);
+  EXPECT_EQ(long_index.entries.size(), to_size(kEntries));
+  EXPECT_EQ(long_index.depth_count(), kEntries / 2);
+
+  // The last depth file's bytes, cut short: refused through the first name that lists it.
+  const fs::path damaged = dir_ / short_index.entries[5].file;
+  fs::resize_file(damaged, 1000);
+  const std::string msg = error_of([&] { validate_dump(dir_); });
+  EXPECT_THAT(msg, HasSubstr("truncated"));
+  EXPECT_THAT(msg, HasSubstr(long_index.entries[5].file));
+
+  // A name whose link leads nowhere is missing, however many good ones come before.
+  fs::resize_file(damaged, 17 + 614400);
+  fs::remove(dir_ / long_index.entries[kEntries - 2].file);
+  fs::create_symlink("nowhere.pgm", dir_ / long_index.entries[kEntries - 2].file);
+  EXPECT_THAT(error_of([&] { validate_dump(dir_); }), HasSubstr("which is missing"));
+}
+
 TEST_F(DumpTest, RefusesATruncatedDepthFile) {
   write_dump();
   const fs::path d = first('d');
