@@ -1,5 +1,7 @@
 #include "firmware/app/pipeline.hpp"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -40,6 +42,8 @@ Pipeline::~Pipeline() {
 
 void Pipeline::start() {
   thread_ = std::thread([this] {
+    // Named, so /proc/PID/task/*/stat (and top -H) split the kiosk's CPU by thread.
+    pthread_setname_np(pthread_self(), "mimicd-frame");
     try {
       run();
     } catch (const std::exception& e) {
