@@ -25,4 +25,19 @@ if(MIMIC_HOST_TOOLS)  # the recording comes from `mimic simulate`
   target_compile_definitions(test_mimicd PRIVATE
     MIMIC_FAKENECT_DIR="${FREENECT_LIBDIR}/fakenect"
     MIMIC_GPIOD_STANDIN_DIR="${MIMIC_GPIOD_STANDIN_DIR}")
+
+  # The long run (issue 13): 100,000 frames through mimicd (9.4 min at load 8-10 on the 2-core
+  # VM, 6.8 min of CPU: fakenect paces it at 2 ms a frame, the shared CPU slows it). Label "slow":
+  # the Release phase runs it; the sanitizer phases (and the cross builds) leave it out.
+  if(NOT MIMIC_SANITIZE AND NOT MIMIC_SANITIZE_THREAD)
+    mimic_add_test(test_soak
+      SOURCES soak_test.cpp
+      DEPS mimic_capture mimic_core
+      LABELS slow
+      TIMEOUT 900)
+    add_dependencies(test_soak mimicd mimic mimic_gpiod_standin sample_caches)
+    target_compile_definitions(test_soak PRIVATE
+      MIMIC_FAKENECT_DIR="${FREENECT_LIBDIR}/fakenect"
+      MIMIC_GPIOD_STANDIN_DIR="${MIMIC_GPIOD_STANDIN_DIR}")
+  endif()
 endif()
