@@ -207,11 +207,13 @@ void Pipeline::publish(std::span<const float> transforms, bool from_depth,
 
 void Pipeline::run() {
   const auto period = std::chrono::milliseconds(1000 / std::max(1, stage_.options.fps));
-  // Attract mode draws half as often (15 a second at 30): the idle sway turns at most 4.5
-  // degrees a second, a third of a degree a frame, and every frame not drawn is llvmpipe's (or
-  // the GPU's) work saved while nobody looks. Depth frames are still fitted as they come, so a
-  // visitor is followed from the frame that finds them; a button's action is drawn at once.
-  const auto attract_period = 2 * period;
+  // Attract mode draws a third as often (10 a second at 30): the idle sway turns at most 4.5
+  // degrees a second, under half a degree a frame (2 px at the edge of a character 900 px tall,
+  // the breath half a pixel), which still reads as a smooth idle; every frame not drawn is
+  // llvmpipe's (or the GPU's) work saved while nobody looks: the kiosk's most of its time. Depth
+  // frames are still fitted as they come, so a visitor is followed from the frame that finds
+  // them; a button's action is drawn at once.
+  const auto attract_period = 3 * period;
   const auto slack = std::chrono::milliseconds(5);  // depth frames come at 33.3 ms, not 33
   const Clock::time_point start = Clock::now();
   Clock::time_point last_step = start;

@@ -4,7 +4,7 @@
 // for the render thread. Depth frames come from the Kinect adapter's own event thread through
 // its one-frame queue (the newest wins); with no depth frame (nobody in front, no Kinect) it
 // clocks itself at the display rate so the character eases back to rest and idles (attract
-// mode: at half the display rate). Button actions and reloads reach it between frames.
+// mode: at a third of the display rate). Button actions and reloads reach it between frames.
 // Allocation-free per frame once warm.
 #include <atomic>
 #include <chrono>

@@ -365,13 +365,14 @@ TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
   EXPECT_THAT(log, HasSubstr("INDEX.txt"));
   EXPECT_THAT(log, HasSubstr("running without depth frames (attract mode)"));
   EXPECT_THAT(log, Not(HasSubstr("No more lines")));  // fakenect never read it
-  // Nobody in front: the frame thread makes frames at half the display's 30 a second.
+  // Nobody in front: the frame thread makes frames at a third of the display's 30 a second (the
+  // old half, 15, is over the bound).
   const std::string stats = read(dir_ / "stats.json");
   const double published = json_number(stats, "run_published_packets");
   const double seconds = json_number(stats, "run_seconds");
   ASSERT_GT(seconds, 3) << stats;
-  EXPECT_LE(published / seconds, 16.5) << stats;
-  EXPECT_GE(published / seconds, 8) << stats;
+  EXPECT_LE(published / seconds, 11.5) << stats;
+  EXPECT_GE(published / seconds, 6) << stats;
 }
 
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
