@@ -11,8 +11,12 @@ if(MIMIC_HOST_TOOLS)  # the recording comes from `mimic simulate`
   # waits for it). FollowsSwitchesReloadsAndStops still misses its timing there on a loaded
   # machine (the visitor first followed at 15 s, a stop in 1.7 s; no sanitizer report), so the
   # ASan run still leaves these out ("slow").
+  # Under ThreadSanitizer it is the daemon's threaded test (label "threaded": the tsan preset's
+  # tests); a report makes mimicd exit 66, which the test's exit-status checks catch.
   if(MIMIC_SANITIZE)
     set(mimicd_label slow)
+  elseif(MIMIC_SANITIZE_THREAD)
+    set(mimicd_label threaded)
   else()
     set(mimicd_label host)
   endif()
