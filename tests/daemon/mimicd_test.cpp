@@ -39,174 +39,13 @@
 #include "firmware/render/image.hpp"
 #include "firmware/render/image_compare.hpp"
 #include "firmware/render/png.hpp"
-#include "tests/daemon/notify_socket.hpp"
+#include "tests/daemon/mimicd_support.hpp"
 
 namespace mimic::test {
 namespace {
-namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using Clock = std::chrono::steady_clock;
-
-const fs::path kBuild(MIMIC_BINARY_DIR);
-const fs::path kSource(MIMIC_SOURCE_DIR);
-const fs::path kSamples(MIMIC_SAMPLES_DIR);
-// The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them. Under a sanitizer
-// (mimicd's own code 5-10 times slower, on a machine shared by several builds) a render turn of
-// over 2 s was seen: 12 s there, so a slow frame is not judged a hang.
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr std::chrono::seconds kWatchdogPeriod(12);
-#else
-constexpr std::chrono::seconds kWatchdogPeriod(4);
-#endif
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-int run_command(const std::string& command) {
-  const int raw = std::system(command.c_str());
-  return WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-}
-
-// The simulated visitor (10 s), made once and shared (a folder made whole or not at all).
-fs::path recording() {
-  const fs::path dir = kBuild / "tests" / "daemon" / "visitor_10s";
-  if (fs::exists(dir / "INDEX.txt")) return dir;
-  const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
-  fs::remove_all(tmp);
-  const std::string command =
-      "'" + (kBuild / "firmware/tools/mimic").string() +
-      "' simulate --bvh /usr/share/assimp/models/BVH/Boxing_Toes.bvh --frames 300 --clutter "
-      "--seed 1 --out '" +
-      tmp.string() + "' > '" + tmp.string() + ".log' 2>&1";
-  if (run_command(command) != 0) return {};
-  std::error_code ec;
-  fs::rename(tmp, dir, ec);
-  if (ec) fs::remove_all(tmp);
-  return dir;
-}
-
-struct Daemon {
-  pid_t pid = -1;
-  fs::path log;
-};
-
-// Starts mimicd with the environment of this process plus `env`. Everything the child needs is
-// made before fork(): the test runs threads (Messages), and a child of a threaded process may
-// only make async-signal-safe calls until it execs. (Under ASan, setenv's malloc in the child
-// deadlocked on the allocator's lock that the notify thread held at the fork: an empty log and
-// no exit, as if mimicd hung.)
-Daemon start(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
-             const fs::path& log) {
-  std::map<std::string, std::string> all;
-  for (char** e = environ; *e; ++e) {
-    const std::string entry(*e);
-    const std::size_t eq = entry.find('=');
-    if (eq != std::string::npos) all[entry.substr(0, eq)] = entry.substr(eq + 1);
-  }
-  if (!env.count("FAKENECT_PATH")) all.erase("FAKENECT_PATH");
-  all.erase("WATCHDOG_PID");
-  for (const auto& [k, v] : env) all[k] = v;
-  std::vector<std::string> entries;
-  for (const auto& [k, v] : all) entries.push_back(k + "=" + v);
-  // WATCHDOG_PID is the child's own pid, written into this buffer in the child.
-  std::string watchdog_pid = "WATCHDOG_PID=" + std::string(20, '\0');
-  std::vector<char*> envp;
-  for (auto& e : entries) envp.push_back(e.data());
-  if (env.count("WATCHDOG_USEC")) envp.push_back(watchdog_pid.data());
-  envp.push_back(nullptr);
-  const std::string exe = (kBuild / "firmware/app/mimicd").string();
-  std::vector<char*> argv{const_cast<char*>(exe.c_str())};
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  const std::string log_path = log.string();
-
-  Daemon d;
-  d.log = log;
-  d.pid = ::fork();
-  if (d.pid == 0) {
-    char digits[20];
-    int n = 0;
-    for (long pid = ::getpid(); pid > 0 && n < 20; pid /= 10)
-      digits[n++] = static_cast<char>('0' + pid % 10);
-    char* out = watchdog_pid.data() + 13;
-    while (n > 0) *out++ = digits[--n];
-    *out = '\0';
-    const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    ::execve(exe.c_str(), argv.data(), envp.data());
-    ::_exit(127);
-  }
-  return d;
-}
-
-// The exit status within `timeout`, or -1 (then the child is killed).
-int wait_exit(pid_t pid, std::chrono::milliseconds timeout) {
-  const auto end = Clock::now() + timeout;
-  while (Clock::now() < end) {
-    int raw = 0;
-    if (::waitpid(pid, &raw, WNOHANG) == pid)
-      return WIFEXITED(raw) ? WEXITSTATUS(raw) : 128 + WTERMSIG(raw);
-    std::this_thread::sleep_for(5ms);
-  }
-  ::kill(pid, SIGKILL);
-  ::waitpid(pid, nullptr, 0);
-  return -1;
-}
-
-// The messages of a notify socket, gathered on a thread of their own.
-class Messages {
- public:
-  explicit Messages(const fs::path& path) : socket_(path), thread_([this] { run(); }) {}
-  ~Messages() {
-    stop_ = true;
-    thread_.join();
-  }
-  const fs::path& path() const { return socket_.path(); }
-  std::vector<std::pair<double, std::string>> all() const {
-    std::lock_guard lock(mutex_);
-    return messages_;
-  }
-  // Seconds since the start until a message containing `what` (after `after` s), or -1.
-  double wait_for(const std::string& what, std::chrono::seconds timeout, double after = 0) const {
-    const auto end = Clock::now() + timeout;
-    while (Clock::now() < end) {
-      for (const auto& [t, m] : all())
-        if (t >= after && m.find(what) != std::string::npos) return t;
-      std::this_thread::sleep_for(20ms);
-    }
-    return -1;
-  }
-  int count(const std::string& what, double from = 0, double to = 1e9) const {
-    int n = 0;
-    for (const auto& [t, m] : all()) n += t >= from && t <= to && m.find(what) != std::string::npos;
-    return n;
-  }
-  double since_start() const {
-    return std::chrono::duration<double>(Clock::now() - start_).count();
-  }
-
- private:
-  void run() {
-    while (!stop_)
-      if (auto m = socket_.receive(50ms)) {
-        std::lock_guard lock(mutex_);
-        messages_.emplace_back(since_start(), *m);
-      }
-  }
-  NotifySocket socket_;
-  Clock::time_point start_ = Clock::now();
-  std::atomic<bool> stop_{false};
-  mutable std::mutex mutex_;
-  std::vector<std::pair<double, std::string>> messages_;
-  std::thread thread_;
-};
 
 // The first two characters of the test's appliance: the armadillo (brown) and the diplodocus
 // (green), told apart on a frame by the colour of its saturated pixels.
@@ -642,13 +481,14 @@ TEST_F(MimicdTest, ReplayWithoutIndexAttracts) {
   EXPECT_THAT(log, HasSubstr("INDEX.txt"));
   EXPECT_THAT(log, HasSubstr("running without depth frames (attract mode)"));
   EXPECT_THAT(log, Not(HasSubstr("No more lines")));  // fakenect never read it
-  // Nobody in front: the frame thread makes frames at half the display's 30 a second.
+  // Nobody in front: the frame thread makes frames at a third of the display's 30 a second (the
+  // old half, 15, is over the bound).
   const std::string stats = read(dir_ / "stats.json");
   const double published = json_number(stats, "run_published_packets");
   const double seconds = json_number(stats, "run_seconds");
   ASSERT_GT(seconds, 3) << stats;
-  EXPECT_LE(published / seconds, 16.5) << stats;
-  EXPECT_GE(published / seconds, 8) << stats;
+  EXPECT_LE(published / seconds, 11.5) << stats;
+  EXPECT_GE(published / seconds, 6) << stats;
 }
 
 // The Kinect unplugged while a visitor is followed, and plugged back 3 s later (a gap entry, then
