@@ -155,6 +155,20 @@ void write_dump(const fs::path& dir, const std::vector<DumpEntry>& entries) {
 // Around a fault that starts with depth frame `k` (its sequence number): the time frames.csv shows
 // the last depth frame before it, and the first from it on (-1 when none). Presentation times: on
 // this machine's loaded llvmpipe a frame is drawn 150-700 ms after the one before.
+// The mode of frames.csv's last whole line (the file grows while mimicd runs), or "".
+std::string last_mode(const fs::path& dir) {
+  std::string text = read(dir / "frames.csv");
+  const std::size_t end = text.rfind('\n');
+  if (end == std::string::npos) return "";
+  text.resize(end);
+  const std::size_t begin = text.rfind('\n');
+  if (begin == std::string::npos) return "";  // only the header
+  std::istringstream s(text.substr(begin + 1));
+  std::string field;
+  for (int k = 0; k < 6; ++k) std::getline(s, field, ',');
+  return field;
+}
+
 std::pair<double, double> around_frame(const std::vector<FrameRow>& rows, long k) {
   double before = -1, from = -1;
   for (const FrameRow& r : rows) {
@@ -436,7 +450,12 @@ TEST_F(MimicdTest, TheInstallerViewShowsTheDepthPictureUntilTheKinectGoes) {
   const double ready = notify.wait_for("READY=1", 90s);
   ASSERT_GE(ready, 0) << read(d.log);
   EXPECT_GE(notify.wait_for("no Kinect", 60s, ready), 0) << read(d.log);
-  std::this_thread::sleep_for(1500ms);
+  // The frame thread says "no Kinect" at once; the render thread shows attract mode at its next
+  // frame, which on a loaded machine (llvmpipe at a few frames a second) can be a second or more
+  // later: wait for that frame in frames.csv (a line a frame, flushed), then 1 s more.
+  for (int i = 0; i < 60 && last_mode(dir_ / "frames") != "attract"; ++i)
+    std::this_thread::sleep_for(250ms);
+  std::this_thread::sleep_for(1s);
   ::kill(d.pid, SIGTERM);
   EXPECT_EQ(wait_exit(d.pid, 5s), 0) << read(d.log);
   const std::vector<FrameRow> rows = frames_csv(dir_ / "frames");
