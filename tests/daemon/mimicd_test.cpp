@@ -252,9 +252,11 @@ class MimicdTest : public ::testing::Test {
     env["LD_LIBRARY_PATH"] = std::string(MIMIC_FAKENECT_DIR) + ":" + env["LD_LIBRARY_PATH"];
   }
 
-  // Replays `dump` in mimicd until its end (the second time the Kinect is said gone when
-  // `losses` is 2) and a second more, then stops it; its frames.csv rows. `notify` gets the
-  // socket's messages.
+  // Replays `dump` in mimicd until its end (the Kinect said lost `losses` times in the journal:
+  // a gap or a stall before the end makes 2) and attract mode's first frame is written, and a
+  // second more, then stops it; its frames.csv rows. `notify` gets the socket's messages. The
+  // journal, not STATUS, counts the losses: STATUS goes when it changed, at most once a second,
+  // and on a loaded machine a visitor's return between two losses can be shorter.
   std::vector<FrameRow> run_replay(const fs::path& dump, Messages& notify, int losses = 1) {
     const fs::path config = write_config();
     auto env = environment(notify.path());
@@ -264,13 +266,19 @@ class MimicdTest : public ::testing::Test {
                            env, dir_ / "mimicd.log");
     const double ready = notify.wait_for("READY=1", 90s);
     EXPECT_GE(ready, 0) << read(d.log);
-    double after = ready;
-    for (int k = 0; k < losses && after >= 0; ++k) {
-      const double visitor = notify.wait_for("a visitor", 60s, after);
-      EXPECT_GE(visitor, 0) << "loss " << k << ":\n" << read(d.log);
-      after = visitor < 0 ? -1 : notify.wait_for("no Kinect", 60s, visitor);
-      EXPECT_GE(after, 0) << "loss " << k << ":\n" << read(d.log);
-    }
+    auto lost = [&] {
+      const std::string log = read(d.log);
+      int n = 0;
+      for (std::size_t at = log.find("kinect: lost"); at != std::string::npos;
+           at = log.find("kinect: lost", at + 1))
+        ++n;
+      return n;
+    };
+    for (int i = 0; i < 480 && ready >= 0 && lost() < losses; ++i)
+      std::this_thread::sleep_for(250ms);
+    EXPECT_GE(lost(), losses) << read(d.log);
+    for (int i = 0; i < 60 && last_mode(dir_ / "frames") != "attract"; ++i)
+      std::this_thread::sleep_for(250ms);
     std::this_thread::sleep_for(1s);
     ::kill(d.pid, SIGTERM);
     EXPECT_EQ(wait_exit(d.pid, 5s), 0) << "mimicd did not stop cleanly:\n" << read(d.log);
