@@ -38,7 +38,8 @@ if(MIMIC_HOST_TOOLS)  # the recording comes from `mimic simulate`
       SOURCES soak_test.cpp
       DEPS mimic_capture mimic_core
       LABELS slow
-      TIMEOUT 900)
+      TIMEOUT 900
+      COST 400)
     add_dependencies(test_soak mimicd mimic mimic_gpiod_standin sample_caches)
     target_compile_definitions(test_soak PRIVATE
       MIMIC_FAKENECT_DIR="${FREENECT_LIBDIR}/fakenect"
