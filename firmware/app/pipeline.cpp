@@ -238,7 +238,11 @@ void Pipeline::run() {
     const double time = std::chrono::duration<double>(now - start).count();
     const double dt = std::chrono::duration<double>(now - last_step).count();
     const capture::DepthFrame* frame = nullptr;
-    const Skeleton* skeleton = &nobody_;
+    // Between depth frames, the visitor's last fit holds the pose (the Kinect gives 30 a second,
+    // the display's clock may tick between two; a Kinect that slows down, drops frames or is
+    // replayed slower than real time gives fewer): stepping with nobody would ease the character
+    // towards rest between every two frames.
+    const Skeleton* skeleton = user_present_ ? &held_ : &nobody_;
     bool blind = false;
     switch (ev.kind) {
       case capture::SourceEvent::Kind::frame: {
@@ -251,6 +255,7 @@ void Pipeline::run() {
         // attract mode comes after lost_seconds.
         blind = capture::in_range_fraction(ev.frame.mm) < kSeenAtLeast;
         skeleton = blind ? &nobody_ : &r.skeleton;
+        held_ = *skeleton;
         tracked_ = Clock::now();
         if (r.skeleton.tracked && !blind) last_user_ = now;
         if (installer_view_) {
@@ -268,6 +273,8 @@ void Pipeline::run() {
       }
       case capture::SourceEvent::Kind::lost:
         kinect_present_ = false;
+        held_ = nobody_;
+        skeleton = &nobody_;
         stage_.tracker->reset();
         show_no_depth();
         break;

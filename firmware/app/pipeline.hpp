@@ -111,7 +111,10 @@ class Pipeline {
   bool installer_view_ = false;
   tracking::OverlayImage overlay_;
   std::uint64_t overlay_version_ = 0;
-  Skeleton nobody_;  // untracked: what a frame without a depth frame steps with
+  Skeleton nobody_;  // untracked: what a step without a depth frame takes while nobody is in front
+  // The last depth frame's fit: what a step between two depth frames takes while a visitor is
+  // followed (frames slower than the display's clock must not ease the character to rest).
+  Skeleton held_;
   std::thread thread_;
 };
 

@@ -28,6 +28,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -698,6 +699,38 @@ TEST_F(MimicdTest, CorruptFramesAttractThenTheVisitorIsFollowedAgain) {
   const double followed = first_in_mode(rows, good, "tracking");
   ASSERT_GE(followed, 0) << "the visitor was not followed after the garbage";
   EXPECT_LE(followed - good, 2000);
+}
+
+// A Kinect slower than the display (frames dropped, a busy USB bus, or a replay slowed down as on
+// the emulated board): between two depth frames the character holds the visitor's last pose. It
+// used to step with nobody at every tick of the display's clock between two: each depth frame
+// was then a new user whose movement counts from there, and every frame drawn showed the rest
+// pose.
+TEST_F(MimicdTest, ASlowKinectHoldsTheVisitorsPoseBetweenItsFrames) {
+  const fs::path rec = recording();
+  ASSERT_FALSE(rec.empty()) << "mimic simulate failed: see " << kBuild / "tests/daemon";
+  std::vector<DumpEntry> entries = dump_entries(rec);
+  entries.resize(depth_entry(entries, 45));  // a second and a half of the visitor, 3.3 frames a
+  const double start = entries.front().wallclock;  // second (under lost_seconds' 0.5 s apart)
+  for (DumpEntry& e : entries) e.wallclock = start + (e.wallclock - start) * 9;
+  write_dump(dir_ / "dump", entries);
+  Messages notify(dir_ / "notify");
+  const std::vector<FrameRow> rows = run_replay(dir_ / "dump", notify);
+  std::map<std::size_t, int> pictures;  // a hash of each tracking frame's pixels: how many
+  int tracking = 0;
+  for (const FrameRow& r : rows)
+    if (r.mode == "tracking") {
+      const render::Image img = render::read_png(dir_ / "frames" / r.file);
+      const std::string_view bytes(reinterpret_cast<const char*>(img.rgb.data()), img.rgb.size());
+      ++pictures[std::hash<std::string_view>{}(bytes)];
+      ++tracking;
+    }
+  ASSERT_GE(tracking, 20) << read(dir_ / "mimicd.log");
+  int most = 0;
+  for (const auto& [hash, n] : pictures) most = std::max(most, n);
+  // Held poses differ from one depth frame to the next; easing to rest makes one picture of most.
+  EXPECT_LT(most, tracking / 3) << pictures.size() << " different pictures in " << tracking
+                                << " tracking frames";
 }
 
 TEST_F(MimicdTest, ABadConfigAtStartExits78NamingTheLine) {
