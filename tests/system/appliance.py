@@ -171,8 +171,12 @@ class Appliance:
             return re.search(r"no Kinect|nobody in front", status) and status
         status = wait_for("STATUS saying attract mode after the recording's end", lost,
                           self.args.replay_seconds + 60, 2)
+        # The frame on screen when STATUS changes is still the last tracked one (under TCG a frame
+        # takes about 10 s): the idle shots come after a few frames' time, as far apart as the
+        # tracking shots.
+        time.sleep(30)
         a = self.shot("attract-1")
-        time.sleep(4)
+        time.sleep(12)
         b = self.shot("attract-2")
         idle = picture.difference(a, b)
         if not self.tracking_change > 1.5 * idle:
