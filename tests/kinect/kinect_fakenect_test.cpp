@@ -23,6 +23,15 @@
 #include "firmware/simulate/kinect_simulator.hpp"
 #include "tests/support/test_data.hpp"
 
+// fakenect (libfreenect's replay library, Debian's 0.5.3) keeps the buffer of a file it cannot
+// read whole (freenect_process_events: 1 byte for the empty a-*.dump that stands for an unplug,
+// AnUnplugAndReturnIsLostThenFound). Its leak, not ours: LeakSanitizer passes over leaks whose
+// stack goes through libfreenect, and only those (no effect without a sanitizer).
+extern "C" const char* __lsan_default_suppressions();
+extern "C" const char* __lsan_default_suppressions() {
+  return "leak:libfreenect.so\n";
+}
+
 namespace mimic::kinect {
 namespace {
 namespace fs = std::filesystem;
