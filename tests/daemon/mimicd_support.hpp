@@ -37,6 +37,27 @@ inline constexpr std::chrono::seconds kWatchdogPeriod(12);
 inline constexpr std::chrono::seconds kWatchdogPeriod(4);
 #endif
 
+// The tests' appliance config: offscreen at 320x240, frames written (`display` adds [display]
+// keys), the buttons on the GPIO stand-in's gpiochip0 with an LED, armadillo then diplodocus;
+// `extra` is appended.
+inline std::string kiosk_config(const std::string& display = "", const std::string& extra = "") {
+  const std::string characters = (kSource / "configs" / "characters").string();
+  return "solver = \"arap\"\n"
+         "[display]\nbackend = \"surfaceless\"\nwidth = 320\nheight = 240\nfps = 30\n"
+         "frames_dir = \"frames\"\n" +
+         display +
+         "[buttons]\nchip = \"gpiochip0\"\nled_line = 24\n"
+         "[[buttons.button]]\nline = 17\naction = \"next_character\"\n"
+         "long_action = \"previous_character\"\n"
+         "[[buttons.button]]\nline = 27\naction = \"next_preset\"\n"
+         "[[buttons.chord]]\nlines = [17, 27]\naction = \"installer_view\"\n"
+         "[[character]]\nfile = \"" +
+         characters +
+         "/armadillo.toml\"\npresets = [\"mirror\", \"puppet\"]\n"
+         "[[character]]\nfile = \"" +
+         characters + "/diplodocus.toml\"\npresets = [\"pegasus\", \"neck\"]\n" + extra;
+}
+
 inline std::string read(const fs::path& p) {
   std::ifstream in(p);
   std::stringstream s;

@@ -216,23 +216,7 @@ class MimicdTest : public ::testing::Test {
   // The test's appliance: the armadillo and the diplodocus (each with two presets), offscreen
   // 320x240 frames to a folder, the buttons of configs/mimic.toml with an LED.
   fs::path write_config(const std::string& extra = "", const std::string& display = "") {
-    const std::string characters = (kSource / "configs" / "characters").string();
-    const std::string text =
-        "solver = \"arap\"\n"
-        "[display]\nbackend = \"surfaceless\"\nwidth = 320\nheight = 240\nfps = 30\n"
-        "frames_dir = \"frames\"\n" +
-        display +
-        "[buttons]\nchip = \"gpiochip0\"\nled_line = 24\n"
-        "[[buttons.button]]\nline = 17\naction = \"next_character\"\n"
-        "long_action = \"previous_character\"\n"
-        "[[buttons.button]]\nline = 27\naction = \"next_preset\"\n"
-        "[[buttons.chord]]\nlines = [17, 27]\naction = \"installer_view\"\n"
-        "[[character]]\nfile = \"" +
-        characters +
-        "/armadillo.toml\"\npresets = [\"mirror\", \"puppet\"]\n"
-        "[[character]]\nfile = \"" +
-        characters + "/diplodocus.toml\"\npresets = [\"pegasus\", \"neck\"]\n" + extra;
-    write_file_atomic(dir_ / "mimic.toml", text);
+    write_file_atomic(dir_ / "mimic.toml", kiosk_config(display, extra));
     return dir_ / "mimic.toml";
   }
 

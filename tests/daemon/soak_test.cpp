@@ -138,21 +138,7 @@ TEST(SoakTest, HundredThousandFramesWithVisitorsButtonsAndAnUnplug) {
 
   // The appliance of test_mimicd: two characters with two presets each, 320x240 offscreen, a
   // frame in 20 written (frames.csv says how far the replay got), the buttons with an LED.
-  const std::string characters = (kSource / "configs" / "characters").string();
-  write_file_atomic(dir / "mimic.toml",
-                    "solver = \"arap\"\n"
-                    "[display]\nbackend = \"surfaceless\"\nwidth = 320\nheight = 240\nfps = 30\n"
-                    "frames_dir = \"frames\"\nframes_every = 20\n"
-                    "[buttons]\nchip = \"gpiochip0\"\nled_line = 24\n"
-                    "[[buttons.button]]\nline = 17\naction = \"next_character\"\n"
-                    "long_action = \"previous_character\"\n"
-                    "[[buttons.button]]\nline = 27\naction = \"next_preset\"\n"
-                    "[[buttons.chord]]\nlines = [17, 27]\naction = \"installer_view\"\n"
-                    "[[character]]\nfile = \"" +
-                        characters +
-                        "/armadillo.toml\"\npresets = [\"mirror\", \"puppet\"]\n"
-                        "[[character]]\nfile = \"" +
-                        characters + "/diplodocus.toml\"\npresets = [\"pegasus\", \"neck\"]\n");
+  write_file_atomic(dir / "mimic.toml", kiosk_config("frames_every = 20\n"));
   // A press every 2.5 s for the whole run, in a cycle of four: next character, next preset, a
   // long press (previous character), the chord (installer view on, then off at the next cycle);
   // with contact bounce.
