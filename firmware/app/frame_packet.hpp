@@ -40,7 +40,10 @@ struct FramePacket {
   // frame's latency went: taken from the Kinect adapter's queue, fitted (tracking), and
   // published after filter, retarget and solve (motion + deform).
   std::chrono::steady_clock::time_point picked{}, tracked{}, published{};
-  std::uint64_t sequence = 0;  // the depth frame's
+  // The last depth frame fitted (numbered from 0; 0 also before the first): the one a pose held
+  // between depth frames comes from too, so frames.csv tells what each frame shows even when the
+  // render, drawing only the newest packet, skipped the one that brought the depth frame.
+  std::uint64_t sequence = 0;
   int character_index = 0, preset_index = 0;
 };
 

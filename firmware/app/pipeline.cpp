@@ -202,7 +202,7 @@ void Pipeline::publish(std::span<const float> transforms, bool from_depth,
   p.arrival = frame ? frame->arrival : Clock::time_point{};
   p.picked = picked_;
   p.tracked = tracked_;
-  p.sequence = frame ? frame->sequence : 0;
+  p.sequence = fitted_sequence_;
   p.character_index = s.character;
   p.preset_index = s.preset;
   p.published = Clock::now();
@@ -256,6 +256,7 @@ void Pipeline::run() {
         blind = capture::in_range_fraction(ev.frame.mm) < kSeenAtLeast;
         skeleton = blind ? &nobody_ : &r.skeleton;
         held_ = *skeleton;
+        fitted_sequence_ = ev.frame.sequence;
         tracked_ = Clock::now();
         if (r.skeleton.tracked && !blind) last_user_ = now;
         if (installer_view_) {

@@ -115,6 +115,7 @@ class Pipeline {
   // The last depth frame's fit: what a step between two depth frames takes while a visitor is
   // followed (frames slower than the display's clock must not ease the character to rest).
   Skeleton held_;
+  std::uint64_t fitted_sequence_ = 0;  // the last depth frame fitted: the pose's source
   std::thread thread_;
 };
 

@@ -153,9 +153,24 @@ void write_dump(const fs::path& dir, const std::vector<DumpEntry>& entries) {
   capture::validate_dump(dir);  // what the adapter checks before fakenect plays it
 }
 
-// Around a fault that starts with depth frame `k` (its sequence number): the time frames.csv shows
-// the last depth frame before it, and the first from it on (-1 when none). Presentation times: on
-// this machine's loaded llvmpipe a frame is drawn 150-700 ms after the one before.
+// Around a fault that starts with depth frame `k` (its sequence number): the time frames.csv first
+// shows the last depth frame before it, and the first from it on (-1 when none). A row's sequence
+// is the depth frame its pose comes from, held between depth frames: the render draws only the
+// newest packet, so the one that brought a depth frame may be skipped for the next clocked one.
+// Presentation times: on this machine's loaded llvmpipe a frame is drawn 150-700 ms after the one
+// before.
+std::pair<double, double> around_frame(const std::vector<FrameRow>& rows, long k) {
+  long last = 0;
+  for (const FrameRow& r : rows)
+    if (r.sequence < k) last = std::max(last, r.sequence);
+  double before = -1, from = -1;
+  for (const FrameRow& r : rows) {
+    if (last > 0 && r.sequence == last && before < 0) before = r.time_ms;
+    if (r.sequence >= k && from < 0) from = r.time_ms;
+  }
+  return {before, from};
+}
+
 // The mode of frames.csv's last whole line (the file grows while mimicd runs), or "".
 std::string last_mode(const fs::path& dir) {
   std::string text = read(dir / "frames.csv");
@@ -168,15 +183,6 @@ std::string last_mode(const fs::path& dir) {
   std::string field;
   for (int k = 0; k < 6; ++k) std::getline(s, field, ',');
   return field;
-}
-
-std::pair<double, double> around_frame(const std::vector<FrameRow>& rows, long k) {
-  double before = -1, from = -1;
-  for (const FrameRow& r : rows) {
-    if (r.from_depth && r.sequence < k) before = r.time_ms;
-    if (r.from_depth && r.sequence >= k && from < 0) from = r.time_ms;
-  }
-  return {before, from};
 }
 
 // The median time between presentations: a mode change made while a frame is being drawn shows
@@ -614,8 +620,7 @@ TEST_F(MimicdTest, ABurstOfFramesLeavesNoBacklog) {
   // frame shown) as far apart as the others, on average and at most.
   long burst_row = -1;
   for (std::size_t i = 0; i < rows.size(); ++i)
-    if (rows[i].from_depth && rows[i].sequence >= 90 && burst_row < 0)
-      burst_row = static_cast<long>(i);
+    if (rows[i].sequence >= 90 && burst_row < 0) burst_row = static_cast<long>(i);
   ASSERT_GE(burst_row, 2);
   std::vector<double> near, elsewhere;
   for (std::size_t i = 1; i < rows.size(); ++i) {

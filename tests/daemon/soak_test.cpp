@@ -49,6 +49,7 @@ struct Sample {
   double t = 0;  // s after READY
   std::uint64_t rss = 0;
   int threads = 0, fds = 0;
+  std::string files;  // what the open files are, a line each (told when their count grew)
 };
 
 // VmRSS and Threads from /proc/PID/status, the entries of /proc/PID/fd; false once it is gone.
@@ -68,7 +69,15 @@ bool sample(pid_t pid, Sample& s) {
   DIR* dir = ::opendir(("/proc/" + std::to_string(pid) + "/fd").c_str());
   if (!dir) return false;
   s.fds = 0;
-  while (const dirent* e = ::readdir(dir)) s.fds += e->d_name[0] != '.';
+  s.files.clear();
+  const fs::path fd_dir = "/proc/" + std::to_string(pid) + "/fd";
+  while (const dirent* e = ::readdir(dir)) {
+    if (e->d_name[0] == '.') continue;
+    ++s.fds;
+    std::error_code ec;
+    s.files +=
+        std::string(e->d_name) + " " + fs::read_symlink(fd_dir / e->d_name, ec).string() + "\n";
+  }
   ::closedir(dir);
   return s.rss > 0;
 }
@@ -120,6 +129,27 @@ auto largest(const std::vector<Sample>& samples, double from, double to, Field f
   for (const Sample& s : samples)
     if (s.t >= from && s.t < to) most = std::max(most, field(s));
   return most;
+}
+
+// The count a field holds most of the time over the samples in [from, to) (their median): a file
+// open only while it is read (a frame's PNG, the dump's next file, INDEX.txt at a retry) or a
+// thread only while it runs does not count; one left open raises every sample after it.
+int steady(const std::vector<Sample>& samples, double from, double to,
+           int (*field)(const Sample&)) {
+  std::vector<int> v;
+  for (const Sample& s : samples)
+    if (s.t >= from && s.t < to) v.push_back(field(s));
+  if (v.empty()) return 0;
+  std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+  return v[v.size() / 2];
+}
+
+// The open files of the sample with the most in [from, to).
+std::string most_files(const std::vector<Sample>& samples, double from, double to) {
+  const Sample* most = nullptr;
+  for (const Sample& s : samples)
+    if (s.t >= from && s.t < to && (!most || s.fds > most->fds)) most = &s;
+  return most ? most->files : "";
 }
 
 TEST(SoakTest, HundredThousandFramesWithVisitorsButtonsAndAnUnplug) {
@@ -235,8 +265,8 @@ TEST(SoakTest, HundredThousandFramesWithVisitorsButtonsAndAnUnplug) {
 
   // After the warm-up (every character, preset and the installer view shown: the first 30 s),
   // the resident set of the last 30 s before the unplug is within 2 MB of the 30 s after the
-  // warm-up's, and the files and threads open then are no more than then; in attract mode after
-  // the unplug as well.
+  // warm-up's, and the files and threads open most of the time then are no more than then; in
+  // attract mode after the unplug as well.
   constexpr double kWarmup = 30, kWindow = 30;
   ASSERT_GT(unplugged, kWarmup + 2 * kWindow) << "the replay was too short to judge";
   const auto rss = [](const Sample& s) { return s.rss; };
@@ -262,10 +292,17 @@ TEST(SoakTest, HundredThousandFramesWithVisitorsButtonsAndAnUnplug) {
       largest(samples, unplugged, 1e9, threads));
   EXPECT_LE(rss_late, rss_early + (2u << 20)) << "resident memory grew over the run";
   EXPECT_LE(rss_after, rss_early + (2u << 20)) << "resident memory grew after the unplug";
+  // Files and threads: their steady count (see steady()), the most seen printed above.
   for (const auto& [what, field] : {std::pair{"open files", fds}, std::pair{"threads", threads}}) {
-    const int early = largest(samples, kWarmup, kWarmup + kWindow, field);
-    EXPECT_LE(largest(samples, unplugged - kWindow, unplugged, field), early) << what;
-    EXPECT_LE(largest(samples, unplugged, 1e9, field), early) << what << " after the unplug";
+    const int early = steady(samples, kWarmup, kWarmup + kWindow, field);
+    EXPECT_LE(steady(samples, unplugged - kWindow, unplugged, field), early)
+        << what << "; early:\n"
+        << most_files(samples, kWarmup, kWarmup + kWindow) << "late:\n"
+        << most_files(samples, unplugged - kWindow, unplugged);
+    EXPECT_LE(steady(samples, unplugged, 1e9, field), early)
+        << what << " after the unplug; early:\n"
+        << most_files(samples, kWarmup, kWarmup + kWindow) << "after:\n"
+        << most_files(samples, unplugged, 1e9);
   }
 }
 
