@@ -160,24 +160,42 @@ DumpIndex read_dump_index(const fs::path& dir) {
   return index;
 }
 
-std::vector<std::uint16_t> read_depth_file(const fs::path& path) {
-  const std::string bytes = read_whole(path);
+namespace {
+
+// A depth file's bytes checked whole (header, size, every pixel 11-bit); the data's offset.
+std::size_t check_depth_bytes(const std::string& bytes, const fs::path& path) {
   const std::size_t header = check_pnm_header(bytes, "P5", 65535, path);
   check_size(bytes, header, kDepthDataBytes, path);
-  std::vector<std::uint16_t> raw(kDepthPixels);
-  std::memcpy(raw.data(), bytes.data() + header, kDepthDataBytes);  // host order, as fakenect
-  for (std::size_t i = 0; i < raw.size(); ++i)
-    if (raw[i] > kMaxDisparity)
+  for (std::size_t i = 0; i < kDepthPixels; ++i) {
+    std::uint16_t v = 0;
+    std::memcpy(&v, bytes.data() + header + 2 * i, 2);  // host order, as fakenect
+    if (v > kMaxDisparity)
       throw error_at(path.string(),
                      fmt::format("pixel (u {}, v {}) holds {}, above the 11-bit maximum 2047",
-                                 i % kDepthWidth, i / kDepthWidth, raw[i]));
+                                 i % kDepthWidth, i / kDepthWidth, v));
+  }
+  return header;
+}
+
+std::size_t check_rgb_bytes(const std::string& bytes, const fs::path& path) {
+  const std::size_t header = check_pnm_header(bytes, "P6", 255, path);
+  check_size(bytes, header, kRgbDataBytes, path);
+  return header;
+}
+
+}  // namespace
+
+std::vector<std::uint16_t> read_depth_file(const fs::path& path) {
+  const std::string bytes = read_whole(path);
+  const std::size_t header = check_depth_bytes(bytes, path);
+  std::vector<std::uint16_t> raw(kDepthPixels);
+  std::memcpy(raw.data(), bytes.data() + header, kDepthDataBytes);
   return raw;
 }
 
 std::vector<std::uint8_t> read_rgb_file(const fs::path& path) {
   const std::string bytes = read_whole(path);
-  const std::size_t header = check_pnm_header(bytes, "P6", 255, path);
-  check_size(bytes, header, kRgbDataBytes, path);
+  const std::size_t header = check_rgb_bytes(bytes, path);
   return {bytes.begin() + static_cast<std::ptrdiff_t>(header), bytes.end()};
 }
 
@@ -230,10 +248,11 @@ DumpIndex validate_dump(const fs::path& dir) {
     if (e.gap) continue;
     struct stat st {};
     if (::stat(p.c_str(), &st) == 0 && !checked.insert({st.st_dev, st.st_ino}).second) continue;
+    // Checked where they lie, not copied out as the readers return them.
     if (e.type == 'd')
-      read_depth_file(p);
+      check_depth_bytes(read_whole(p), p);
     else if (e.type == 'r')
-      read_rgb_file(p);
+      check_rgb_bytes(read_whole(p), p);
     else
       read_accel_file(p);
   }

@@ -111,26 +111,28 @@ std::string read_bounded(const std::filesystem::path& path, std::uintmax_t max_b
     throw error_at(path.string(), "cannot stat: " + errno_text(), ErrorKind::io);
   const std::uintmax_t size = check_input_stat(path, st.st_mode, st.st_size, max_bytes);
   const std::uintmax_t cap = max_bytes < UINTMAX_MAX ? max_bytes + 1 : max_bytes;
+  const std::uintmax_t want = std::min(cap, head);  // a byte past the limit at most
+  // Read in chunks and appended, not into a zero-filled string: filling it first costs a pass
+  // over every byte that is then overwritten, and under ThreadSanitizer that pass is instrumented
+  // byte by byte (a replay's check read 74 MB so for over 10 s); append is a memcpy.
   std::string text;
-  text.resize(static_cast<std::size_t>(std::min(size, head)));
-  std::size_t used = 0;
-  while (used < head) {
-    // Past the size fstat gave, the file grew: read on, a byte past the limit at most.
-    if (used == text.size())
-      text.resize(static_cast<std::size_t>(std::min<std::uintmax_t>(
-          std::min(cap, head), std::max<std::uintmax_t>(2 * text.size(), 4096))));
-    const ssize_t n = ::read(fd, text.data() + used, text.size() - used);
+  text.reserve(static_cast<std::size_t>(std::min(size, head)));
+  char chunk[64 * 1024];
+  while (text.size() < want) {
+    // Past the size fstat gave, the file grew: read on, to `want` at most.
+    const std::size_t ask =
+        static_cast<std::size_t>(std::min<std::uintmax_t>(sizeof chunk, want - text.size()));
+    const ssize_t n = ::read(fd, chunk, ask);
     if (n < 0) {
       if (errno == EINTR) continue;
       throw error_at(path.string(), "read failed: " + errno_text(), ErrorKind::io);
     }
     if (n == 0) break;
-    used += static_cast<std::size_t>(n);
-    if (used > max_bytes)
+    text.append(chunk, static_cast<std::size_t>(n));
+    if (text.size() > max_bytes)
       throw error_at(path.string(),
                      fmt::format("more than the {} bytes this input may have", max_bytes));
   }
-  text.resize(used);
   return text;
 }
 
