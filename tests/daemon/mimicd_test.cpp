@@ -448,10 +448,14 @@ TEST_F(MimicdTest, TheInstallerViewShowsTheDepthPictureUntilTheKinectGoes) {
   const Daemon d = start({"--config", config.string()}, env, dir_ / "mimicd.log");
   const double ready = notify.wait_for("READY=1", 90s);
   ASSERT_GE(ready, 0) << read(d.log);
-  EXPECT_GE(notify.wait_for("no Kinect", 60s, ready), 0) << read(d.log);
-  // The frame thread says "no Kinect" at once; the render thread shows attract mode at its next
-  // frame, which on a loaded machine (llvmpipe at a few frames a second) can be a second or more
-  // later: wait for that frame in frames.csv (a line a frame, flushed), then 1 s more.
+  // The recording's end is a lost device, said in the journal (STATUS says "no Kinect" before
+  // the first frame too, which may come after READY).
+  for (int i = 0; i < 240 && read(d.log).find("kinect: lost") == std::string::npos; ++i)
+    std::this_thread::sleep_for(250ms);
+  EXPECT_THAT(read(d.log), HasSubstr("kinect: lost"));
+  // The frame thread goes to attract mode at once; the render thread shows it at its next frame,
+  // which on a loaded machine (llvmpipe at a few frames a second) can be a second or more later:
+  // wait for that frame in frames.csv (a line a frame, flushed), then 1 s more.
   for (int i = 0; i < 60 && last_mode(dir_ / "frames") != "attract"; ++i)
     std::this_thread::sleep_for(250ms);
   std::this_thread::sleep_for(1s);

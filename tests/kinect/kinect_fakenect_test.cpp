@@ -38,6 +38,16 @@ namespace fs = std::filesystem;
 using capture::SourceEvent;
 using namespace std::chrono_literals;
 
+// Under a sanitizer our half of every frame (the adapter's mask and millimetre table, the dump's
+// check before fakenect plays it, the test's comparison) runs several times slower, on a machine
+// CI shares: how long a whole replay may take grows by this much (seen: openiss-standing's 120
+// frames 30-43 s under TSan at load 11, 8 s in Release). What is counted is not loosened.
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+constexpr int kSlowdown = 4;
+#else
+constexpr int kSlowdown = 1;
+#endif
+
 fs::path openiss() {
   return fs::path(MIMIC_SHARED_DATA_DIR) / "kinect/openiss-standing";
 }
@@ -102,7 +112,7 @@ class FakenectTest : public ::testing::Test {
     KinectOptions options;
     options.queue_frames = 1000;
     KinectSource source(options);
-    const auto events = drain(source, limit);
+    const auto events = drain(source, kSlowdown * limit);
     ASSERT_FALSE(events.empty());
     EXPECT_EQ(events.back().kind, SourceEvent::Kind::lost)
         << "the end of the dump is a lost device";
@@ -295,7 +305,10 @@ TEST_F(FakenectTest, RecordWritesBackByteIdenticalDepthFiles) {
   options.queue_frames = 1000;
   KinectSource source(options);
   capture::DumpWriter writer(tmp_ / "again");
-  const capture::RecordResult r = capture::record_dump(source, writer, {});
+  capture::RecordOptions record;
+  record.first_frame_wait *= kSlowdown;
+  record.frame_wait *= kSlowdown;
+  const capture::RecordResult r = capture::record_dump(source, writer, record);
   EXPECT_THAT(r.ended, ::testing::StartsWith("lost"));
   const capture::DumpIndex copy = capture::validate_dump(tmp_ / "again");
   ASSERT_EQ(copy.depth_count(), original.depth_count());
