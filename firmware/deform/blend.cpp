@@ -12,8 +12,10 @@ namespace {
 
 // On x86-64 the loop is also compiled for AVX2+FMA and picked at load time (the bench machines and
 // desktops have it); the board (aarch64) gets NEON from the plain build.
+// Not under a sanitizer: the clones' resolver is instrumented and runs while the loader relocates
+// the program, before the sanitizer's runtime is up (under TSan, test_mimicd crashed there).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define MIMIC_BLEND_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define MIMIC_BLEND_CLONES

@@ -9,8 +9,10 @@ namespace {
 
 // As in blend.cpp: x86-64 also gets an AVX2+FMA clone picked at load time; aarch64 gets NEON from
 // the plain build (two 4-lane registers per 8-lane vector).
+// Not under a sanitizer: the clones' resolver is instrumented and runs while the loader relocates
+// the program, before the sanitizer's runtime is up (under TSan, test_mimicd crashed there).
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && \
-    !defined(__SANITIZE_ADDRESS__)
+    !defined(__SANITIZE_ADDRESS__) && !defined(__SANITIZE_THREAD__)
 #define MIMIC_PRODUCT_CLONES __attribute__((target_clones("arch=x86-64-v3", "default")))
 #else
 #define MIMIC_PRODUCT_CLONES
