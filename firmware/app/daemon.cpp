@@ -343,14 +343,19 @@ int run_daemon(const DaemonOptions& options) {
     kinect_options.tilt_degrees = appliance.kinect.tilt_degrees;
   kinect::KinectSource source(kinect_options);
 
-  // Packets sized for the largest character, so filling one never allocates.
-  FramePacket initial;
+  // Packets sized for the largest character, so filling one never allocates. The three buffers
+  // are copies of this one, and a vector's copy keeps its size, not its capacity: hence sized,
+  // not reserved (the reserves made here stayed in this packet alone, 0.9 MB held all the run
+  // for nothing, and every buffer allocated at its first fills). The installer view's picture
+  // (a quarter of the depth image) is sized at its first use, once a buffer, as it already was.
   std::size_t most = 0;
   for (const auto& c : stage.scene->characters)
     most = std::max<std::size_t>(most, c.transforms.size());
-  initial.transforms.reserve(most);
-  initial.overlay_rgb.reserve(static_cast<std::size_t>(capture::kDepthPixels) * 3);
-  LatestSlot<FramePacket> packets(initial);
+  LatestSlot<FramePacket> packets([most] {
+    FramePacket initial;
+    initial.transforms.assign(most, 0.0f);
+    return initial;
+  }());
   Samples latency, render_ms;
   StageSamples stages;
   const Stall stall = stall_from_environment();

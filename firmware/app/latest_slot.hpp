@@ -15,7 +15,8 @@ namespace mimic::app {
 template <typename T>
 class LatestSlot {
  public:
-  // The three buffers start as copies of `initial` (sized once: vectors keep their capacity).
+  // The three buffers start as copies of `initial` (sized once: a vector's copy keeps its size,
+  // not its capacity, so size what must not allocate later).
   explicit LatestSlot(const T& initial) : buffers_{initial, initial, initial} {}
   LatestSlot(const LatestSlot&) = delete;
   LatestSlot& operator=(const LatestSlot&) = delete;
