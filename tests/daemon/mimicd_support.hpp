@@ -27,7 +27,16 @@ using Clock = std::chrono::steady_clock;
 
 inline const fs::path kBuild(MIMIC_BINARY_DIR);
 inline const fs::path kSource(MIMIC_SOURCE_DIR);
+// The samples with their caches and the `mimic` tool that simulates the recordings: this build's,
+// or under ThreadSanitizer the Release build's (tests/daemon/CMakeLists.txt): neither is what the
+// test is about, and a TSan-built tool would take minutes to bake and simulate.
+#ifdef MIMIC_DAEMON_SAMPLES_DIR
+inline const fs::path kSamples(MIMIC_DAEMON_SAMPLES_DIR);
+inline const fs::path kTool(MIMIC_DAEMON_TOOL);
+#else
 inline const fs::path kSamples(MIMIC_SAMPLES_DIR);
+inline const fs::path kTool(kBuild / "firmware/tools/mimic");
+#endif
 // The tests' WatchdogSec: pings each 2 s; a thread still for 2 s stops them. Under a sanitizer
 // (mimicd's own code 5-10 times slower, on a machine shared by several builds) a render turn of
 // over 2 s was seen: 12 s there, so a slow frame is not judged a hang.
@@ -78,7 +87,7 @@ inline fs::path simulated(const std::string& name, const std::string& extra) {
   const fs::path tmp = dir.string() + ".tmp." + std::to_string(::getpid());
   fs::remove_all(tmp);
   const std::string command =
-      "'" + (kBuild / "firmware/tools/mimic").string() +
+      "'" + kTool.string() +
       "' simulate --bvh /usr/share/assimp/models/BVH/Boxing_Toes.bvh --frames 300 --clutter " +
       extra + " --out '" + tmp.string() + "' > '" + tmp.string() + ".log' 2>&1";
   if (run_command(command) != 0) return {};
@@ -96,6 +105,19 @@ inline fs::path recording() {
 struct Daemon {
   pid_t pid = -1;
   fs::path log;
+  Daemon() = default;
+  Daemon(const Daemon&) = delete;
+  Daemon& operator=(const Daemon&) = delete;
+  Daemon(Daemon&& o) noexcept : pid(std::exchange(o.pid, -1)), log(std::move(o.log)) {}
+  // A test that fails before it stopped mimicd (an ASSERT returns) does not leave it running:
+  // it replays into attract mode and stays there, and one orphan was still writing frames into
+  // the next run's folder. Killed and reaped here unless wait_exit already reaped it.
+  ~Daemon() {
+    if (pid > 0 && ::waitpid(pid, nullptr, WNOHANG) == 0) {
+      ::kill(pid, SIGKILL);
+      ::waitpid(pid, nullptr, 0);
+    }
+  }
 };
 
 // Starts mimicd with the environment of this process plus `env`. Everything the child needs is
