@@ -212,7 +212,8 @@ class MimicdTest : public ::testing::Test {
  protected:
   void SetUp() override {
     if (!fs::exists(kSamples / "caches" / "diplodocus.cache"))
-      GTEST_SKIP() << "no sample caches in " << kSamples << " (build sample_caches)";
+      GTEST_SKIP() << "no sample caches in " << kSamples
+                   << " (build sample_caches; under TSan the release preset's)";
     dir_ = kBuild / "tests" / "daemon" /
            ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
