@@ -202,6 +202,41 @@ void extremity_proposals(const UserPoints& user, const BodyModel& model, Extremi
     set(left ? J::ElbowLeft : J::ElbowRight,
         inside(walk_back(s, tip, 0.05 * S + hand + forearm), 40), 0.5f);
   }
+  // A hand in front of the torso is no extremity: its forearm's cells are nearer than the torso
+  // by more than the graph's depth step, so no path reaches them. A hand without an extremity
+  // takes, among those unreached cells in front of the torso, the one farthest from its shoulder
+  // (the fixed placement below): the forearm's end, arms crossed or not. Two hands need cells
+  // 0.1 S apart; else the cells are one hand's, given to the side nearer them.
+  if (hands[0] < 0 || hands[1] < 0) {
+    const double front = user.point[static_cast<Index>(source)].z() - 60;
+    const Eigen::Vector3d shoulder[2] = {
+        F.to_camera(Eigen::Vector3d(torso_point.x() - 0.105 * S, 0.818 * S, user.centroid.z())),
+        F.to_camera(Eigen::Vector3d(torso_point.x() + 0.105 * S, 0.818 * S, user.centroid.z()))};
+    std::int32_t pick[2] = {-1, -1};
+    double far[2] = {0.25 * S, 0.25 * S};
+    int unreached = 0;
+    for (Index i = 0; i < n; ++i) {
+      if (s.distance[i] < kFar || user.point[i].z() > front) continue;
+      ++unreached;
+      const Eigen::Vector3d p = user.point[i].cast<double>();
+      for (int side = 0; side < 2; ++side) {
+        if (hands[side] >= 0) continue;
+        const double d = (p - shoulder[side]).norm();
+        if (d > far[side]) far[side] = d, pick[side] = static_cast<std::int32_t>(i);
+      }
+    }
+    if (unreached >= 4) {
+      if (pick[0] >= 0 && pick[1] >= 0 &&
+          (user.point[static_cast<Index>(pick[0])] - user.point[static_cast<Index>(pick[1])])
+                  .norm() < 0.1 * S) {
+        const Eigen::Vector3d p = user.point[static_cast<Index>(pick[0])].cast<double>();
+        pick[(p - shoulder[0]).norm() < (p - shoulder[1]).norm() ? 1 : 0] = -1;
+      }
+      for (int side = 0; side < 2; ++side)
+        if (pick[side] >= 0)
+          set(side == 0 ? J::HandLeft : J::HandRight, inside(pick[side], 30), 0.5f);
+    }
+  }
   // Legs: foot, ankle, knee up from the toes.
   for (int side = 0; side < 2; ++side) {
     if (feet[side] < 0) continue;

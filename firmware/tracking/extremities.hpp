@@ -6,8 +6,10 @@
 // path from each extremity back to the torso the limb's joints sit at the bone lengths of the body
 // model; the torso's joints come from the body's axis at the model's heights.
 //
-// It breaks where geodesics break: a hand on the torso or arms crossed are not extremities (their
-// joints get no proposal and the body model holds them as inferred).
+// It breaks where geodesics break: a hand on the torso or arms crossed are not extremities. A
+// hand held in front of the torso (its forearm nearer than the torso by more than the graph's
+// depth step, so no path reaches it) takes the unreached cell in front farthest from its shoulder;
+// its wrist and elbow get no proposal and the body model holds them as inferred.
 #include <cstdint>
 #include <vector>
 

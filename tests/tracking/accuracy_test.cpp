@@ -64,8 +64,8 @@ constexpr double kTargetConfidentWrong = 0.01;
 
 TEST_F(HeldOut, MeanJointErrorAndPck_KnownLimit) {
   ASSERT_TRUE(all_.mpjpe_mm && all_.pck_10cm);
-  EXPECT_LE(*all_.mpjpe_mm, 175);   // measured 166.1
-  EXPECT_GE(*all_.pck_10cm, 0.47);  // measured 0.494
+  EXPECT_LE(*all_.mpjpe_mm, 175);   // measured 165.8
+  EXPECT_GE(*all_.pck_10cm, 0.47);  // measured 0.495
   if (*all_.mpjpe_mm > kTargetMpjpeMm || *all_.pck_10cm < kTargetPck)
     std::printf("KNOWN LIMIT: mpjpe %.1f mm (target <= %.0f), pck_10cm %.3f (target >= %.2f)\n",
                 *all_.mpjpe_mm, kTargetMpjpeMm, *all_.pck_10cm, kTargetPck);
@@ -73,7 +73,7 @@ TEST_F(HeldOut, MeanJointErrorAndPck_KnownLimit) {
 
 TEST_F(HeldOut, HeadHandsAndFeet_KnownLimit) {
   ASSERT_TRUE(all_.per_joint);
-  // The level measured for each (head 0.742, hands 0.289 / 0.282, feet 0.399 / 0.501), less 0.03.
+  // The level measured for each (head 0.742, hands 0.293 / 0.282, feet 0.399 / 0.501), less 0.03.
   const std::pair<Joint, double> floors[] = {{Joint::Head, 0.71},
                                              {Joint::HandLeft, 0.259},
                                              {Joint::HandRight, 0.252},

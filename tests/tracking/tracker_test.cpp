@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "firmware/core/error.hpp"
+#include "firmware/tracking/extremities.hpp"
 #include "firmware/tracking/tracker.hpp"
 #include "tests/tracking/synthetic_scene.hpp"
 
@@ -71,6 +72,47 @@ TEST(Tracker, FollowsAPersonPresentFromTheFirstFrame) {
   const Eigen::Vector3d head = r.skeleton.position.row(index(Joint::Head)).transpose();
   EXPECT_LT((head - to_camera(cam, J, Joint::Head)).norm(), 150);
   EXPECT_GT(r.body_confidence, 0.2f);
+}
+
+// A hand held towards the sensor in front of the torso is seen end on: its cells are nearer than
+// everything around them by more than a surface step, so no surface path reaches them and it is
+// no geodesic extremity. Here a body seen as a narrow upright strip (so no extremity is a hand)
+// with a 3x3-cell blob 300 mm in front of its chest: one hand's proposal falls on the blob.
+TEST(Extremities, AHandInFrontOfTheTorsoIsProposedFromItsCells) {
+  UserPoints user;
+  make_user_points(user);
+  user.frame.d = 1000;  // floor frame = camera axes with y raised by the camera's height
+  const auto add = [&](int cu, int cv, const Eigen::Vector3f& p) {
+    const int c = cv * kGridWidth + cu;
+    user.index_of_cell[static_cast<std::size_t>(c)] = static_cast<std::int32_t>(user.size());
+    user.cell.push_back(c);
+    user.point.push_back(p);
+    user.floor.push_back(user.frame.to_floor(p.cast<double>()).cast<float>());
+  };
+  const Eigen::Vector3f blob(0, 0, 2100);  // 1000 mm over the floor, in front of the chest
+  for (int cv = 0; cv < 115; ++cv)
+    for (int cu = 79; cu <= 81; ++cu) {
+      const float height = 1700.0f - 15.0f * static_cast<float>(cv);
+      Eigen::Vector3f p(20.0f * static_cast<float>(cu - 80), height - 1000, 2400);
+      if (std::abs(height - 1000) <= 15) p = blob + Eigen::Vector3f(p.x(), p.y(), 0);
+      add(cu, cv, p);
+    }
+  user.top = 1700;
+  user.bottom = 0;
+  for (const Eigen::Vector3f& q : user.floor) user.centroid += q.cast<double>();
+  user.centroid /= static_cast<double>(user.size());
+  BodyModel model;
+  reset_body_model(model);
+  ExtremityScratch scratch;
+  make_extremity_scratch(scratch);
+  JointProposals out;
+  extremity_proposals(user, model, scratch, out);
+  const JointProposal& l = out[static_cast<std::size_t>(index(Joint::HandLeft))];
+  const JointProposal& r = out[static_cast<std::size_t>(index(Joint::HandRight))];
+  ASSERT_EQ((l.confidence > 0) + (r.confidence > 0), 1);
+  const JointProposal& hand = l.confidence > 0 ? l : r;
+  // On the blob, pushed in by the hand's radius and moved by its learned offset (tens of mm).
+  EXPECT_LT((hand.position - blob.cast<double>()).norm(), 120) << hand.position.transpose();
 }
 
 TEST(Tracker, NoCrashOnAnAllHolesFrame) {
