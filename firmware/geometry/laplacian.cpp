@@ -7,11 +7,6 @@
 
 namespace mimic::geometry {
 
-double bbox_diagonal(const Vertices& V) {
-  if (V.rows() == 0) return 0.0;
-  return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
-}
-
 Eigen::VectorXd face_areas(const TriMesh& mesh) {
   Eigen::VectorXd A(mesh.face_count());
   for (int f = 0; f < mesh.face_count(); ++f) {

@@ -11,6 +11,14 @@
 #include "firmware/geometry/adjacency.hpp"
 
 namespace mimic::geometry {
+
+// mesh.hpp's one function lives with the checks, its first user, so that mimic_geometry_mesh
+// (the importer's and the cache's part of geometry) needs no Laplacian.
+double bbox_diagonal(const Vertices& V) {
+  if (V.rows() == 0) return 0.0;
+  return (V.colwise().maxCoeff() - V.colwise().minCoeff()).norm();
+}
+
 namespace {
 
 void check_indices(const TriMesh& mesh, const std::string& where) {

@@ -1,15 +1,16 @@
 # What the board links. The board's programs (mimicd, and board_probe) link the
 # runtime alone: the test below fails when one of them holds code of a host-only library (the
-# bake, the converged-ARAP reference and quality measures, the importer, the simulator, the
-# tracker's truth reader) or of Google Benchmark, read from the linked symbols (nm). board_probe runs
-# the scene, the renderer and the offscreen surface used as the daemon will use them.
+# bake, the converged-ARAP reference and quality measures, the importer, the simulator and its
+# file formats, the tracker's truth reader) or of Google Benchmark, read from the linked symbols
+# (nm). board_probe runs the scene, the renderer and the offscreen surface used as the daemon
+# will use them.
 add_executable(board_probe board_probe.cpp)
 target_include_directories(board_probe PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(board_probe PRIVATE mimic_scene mimic_display mimic_warnings)
 
 set(board_programs board_probe mimicd)
 set(host_only_libraries mimic_deform_bake mimic_deform_quality mimic_simulate
-                        mimic_tracking_truth)
+                        mimic_simulate_files mimic_tracking_truth)
 if(MIMIC_HOST_TOOLS)
   list(APPEND host_only_libraries mimic_import)
 endif()
