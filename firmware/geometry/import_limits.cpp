@@ -58,7 +58,10 @@ void fail_count(const fs::path& where, int line, std::string_view what, std::uin
 void check_ply(std::string_view head, std::uintmax_t size, const fs::path& where) {
   const std::size_t end = head.find("end_header");
   if (end == std::string_view::npos) {
-    if (head.size() >= size) return;  // no header: assimp says so
+    // Not left to assimp: its PLY loader loops for ever on a header that never ends (fuzz_mesh
+    // found "ply", "format", "element" and "property" lines and then none).
+    if (head.size() >= size)
+      throw error_at(where.string(), "no PLY end_header: expected a header ending in one");
     throw error_at(where.string(),
                    fmt::format("no PLY end_header in the first {} bytes", head.size()));
   }

@@ -118,6 +118,14 @@ TEST(Import, RefusesUnreadableFiles) {
   EXPECT_THAT(e, ::testing::AnyOf(HasSubstr("no triangles"), HasSubstr("cannot read")));
 }
 
+// Found by fuzz_mesh: assimp's PLY loader loops for ever on a header without end_header, so
+// the file is refused before assimp reads it (without that, this test hangs until ctest stops it).
+TEST(Import, RefusesAPlyHeaderThatNeverEnds) {
+  const auto p =
+      write("unended.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n3 0 3 2\n");
+  EXPECT_THAT(import_error(p), HasSubstr("unended.ply: no PLY end_header"));
+}
+
 TEST(Import, OffFilesKeepTheirIndexingAndReportTheLine) {
   // OFF goes through our indexed reader: no duplicate vertices to weld, file:line diagnostics.
   const auto r = mimic::geometry::import_mesh(write("tetra-indexed.off", kTetraOff));

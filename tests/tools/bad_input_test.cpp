@@ -195,6 +195,10 @@ class BadInput : public ::testing::Test {
                    "\x04"
                    "end_header\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n3 0 1 3\n3 1 2 3\n"
                    "3 0 3 2\n");
+    // Found by fuzz_mesh as well: a PLY header that never reaches end_header (the file ends
+    // after its property lines) made assimp's loader loop for ever.
+    write_file(in_ / "unended-header.ply",
+               "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n3 0 3 2\n");
     write_file(in_ / "bomb.stl", stl_bomb());
     write_file(in_ / "bomb.glb", glb_bomb());
     write_file(in_ / "deep.bvh", deep_bvh(100000));
@@ -273,6 +277,7 @@ std::vector<Row> rows() {
       {"IN/bomb-binary.ply", 65, "declares 3000000000 face"},
       {"IN/empty-face.ply", 65, "names no vertex"},
       {"IN/nul-header.ply", 65, "expected a text header"},
+      {"IN/unended-header.ply", 65, "no PLY end_header"},
       {"IN/bomb.stl", 65, "declares 4294967295 triangles"},
       {"IN/bomb.glb", 65, "declares 1000000000 accessor elements"},
   };
