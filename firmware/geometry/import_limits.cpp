@@ -55,24 +55,45 @@ void fail_count(const fs::path& where, int line, std::string_view what, std::uin
                              count, what, least, size));
 }
 
-void check_ply(std::string_view head, std::uintmax_t size, const fs::path& where) {
-  const std::size_t end = head.find("end_header");
-  if (end == std::string_view::npos) {
-    // Not left to assimp: its PLY loader loops for ever on a header that never ends (fuzz_mesh
-    // found "ply", "format", "element" and "property" lines and then none).
-    if (head.size() >= size)
-      throw error_at(where.string(), "no PLY end_header: expected a header ending in one");
-    throw error_at(where.string(),
-                   fmt::format("no PLY end_header in the first {} bytes", head.size()));
+// Where the header's end starts: the first "end_header" that is a line of its own (trailing
+// blanks or a CR allowed, as assimp reads it), or npos. assimp loops for ever on a header whose
+// end_header has another character before or after it on its line (fuzz_mesh found
+// "end_header`" and "send_header"), as on one with none.
+std::size_t ply_header_end(std::string_view head) {
+  constexpr std::string_view kEnd = "end_header";
+  for (std::size_t at = head.find(kEnd); at != std::string_view::npos;
+       at = head.find(kEnd, at + 1)) {
+    if (at > 0 && head[at - 1] != '\n') continue;
+    std::size_t i = at + kEnd.size();
+    while (i < head.size() && (head[i] == ' ' || head[i] == '\t' || head[i] == '\r')) ++i;
+    if (i == head.size() || head[i] == '\n') return at;
   }
+  return std::string_view::npos;
+}
+
+void check_ply(std::string_view head, std::uintmax_t size, const fs::path& where) {
+  const std::size_t end = ply_header_end(head);
   // The header is text: assimp's PLY loader loops for ever on a NUL or other control byte in it
-  // (fuzz_mesh found one in a property's name).
-  for (std::size_t i = 0; i < end; ++i) {
+  // (fuzz_mesh found one in a property's name). Checked up to the header's end, or without one up
+  // to the first "end_header" (which a control byte may be what keeps from being a line).
+  const std::size_t any_end = head.find("end_header");
+  const std::size_t text_end = end != std::string_view::npos       ? end
+                               : any_end != std::string_view::npos ? any_end
+                                                                   : 0;
+  for (std::size_t i = 0; i < text_end; ++i) {
     const auto c = static_cast<unsigned char>(head[i]);
     if (c < 0x20 && c != '\n' && c != '\r' && c != '\t')
       throw error_at(where.string(), fmt::format("byte {} of the PLY header is {:#04x}: expected a "
                                                  "text header",
                                                  i, c));
+  }
+  if (end == std::string_view::npos) {
+    // Not left to assimp: its PLY loader loops for ever on a header that never ends (fuzz_mesh
+    // found "ply", "format", "element" and "property" lines and then none).
+    if (head.size() >= size)
+      throw error_at(where.string(), "no PLY end_header line: expected a header ending in one");
+    throw error_at(where.string(),
+                   fmt::format("no PLY end_header line in the first {} bytes", head.size()));
   }
   bool ascii = true;
   struct Element {

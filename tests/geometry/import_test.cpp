@@ -124,6 +124,19 @@ TEST(Import, RefusesAPlyHeaderThatNeverEnds) {
   const auto p =
       write("unended.ply", "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\n3 0 3 2\n");
   EXPECT_THAT(import_error(p), HasSubstr("unended.ply: no PLY end_header"));
+  // Nor one whose end_header has another character before or after it on its line (found by
+  // fuzz_mesh too); trailing blanks and a CR are fine, as assimp reads them.
+  const std::string body = "\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 1 2 3\n3 0 3 2\n";
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\n";
+  EXPECT_THAT(import_error(write("trailing.ply", header + "end_header`" + body)),
+              HasSubstr("trailing.ply: no PLY end_header"));
+  EXPECT_THAT(import_error(write("inside.ply", header + "send_header" + body)),
+              HasSubstr("inside.ply: no PLY end_header"));
+  EXPECT_EQ(mimic::geometry::import_mesh(write("blank.ply", header + "end_header \r" + body))
+                .mesh.vertex_count(),
+            4);
 }
 
 TEST(Import, OffFilesKeepTheirIndexingAndReportTheLine) {
