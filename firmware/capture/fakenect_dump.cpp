@@ -269,9 +269,14 @@ DumpWriter::DumpWriter(fs::path dir, bool overwrite) : dir_(std::move(dir)) {
     if (!overwrite)
       throw error_at(index_path.string(), "exists already; choose another folder (or overwrite)");
     std::istringstream old(read_regular_file(index_path, input_limit::dump_index));
+    // The index goes first: killed midway, the folder holds files no index lists (nothing
+    // plays it), never an index naming files that are gone.
+    fs::remove(index_path, ec);
+    if (ec)
+      throw error_at(index_path.string(),
+                     "cannot remove the replaced dump's index: " + ec.message());
     for (std::string line; std::getline(old, line);)
       if (!line.empty() && line.find('/') == std::string::npos) fs::remove(dir_ / line, ec);
-    fs::remove(index_path, ec);
   }
 }
 

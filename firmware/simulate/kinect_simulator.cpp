@@ -327,14 +327,18 @@ int write_simulation(KinectSimulator& sim, const std::filesystem::path& out, int
   // A depth frame (PGM, 16-bit 640x480) plus its accelerometer sample and truth rows.
   const std::uintmax_t frame_bytes = 640 * 480 * 2 + 4096;
   check_free_space(out, static_cast<std::uintmax_t>(n) * frame_bytes);
+  // The truth of the recording replaced goes before its frames (the writer removes those) and the
+  // new one is written only at the end, so a run killed at any point leaves the old dump without
+  // its truth, or a shorter new one without truth: never frames beside another recording's
+  // truth. Not when the writer will refuse the folder (a dump there, no overwrite).
+  if (overwrite || !std::filesystem::exists(out / "INDEX.txt")) {
+    std::error_code ec;
+    std::filesystem::remove(out / "truth.csv", ec);
+    if (ec)
+      throw error_at((out / "truth.csv").string(),
+                     "cannot remove the replaced recording's truth: " + ec.message());
+  }
   capture::DumpWriter writer(out, overwrite);
-  // The truth of the recording replaced goes with its frames: written only at the end, so a run
-  // killed midway leaves a shorter dump without truth, never new frames beside the old truth.
-  std::error_code ec;
-  std::filesystem::remove(out / "truth.csv", ec);
-  if (ec)
-    throw error_at((out / "truth.csv").string(),
-                   "cannot remove the replaced recording's truth: " + ec.message());
   const double wall0 = 1700000000.0;
   const std::uint32_t tick0 = 1000000;
   const capture::AccelSample accel = sim.accel();
