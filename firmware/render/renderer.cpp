@@ -266,9 +266,6 @@ void Renderer::State::upload_gpu_blend() {
   glBufferData(GL_ARRAY_BUFFER,
                static_cast<GLsizeiptr>(packed.words.size() * sizeof(std::uint32_t)),
                packed.words.data(), GL_STATIC_DRAW);
-  // The GL holds its own copy now; set_character packs again for the next upload (1.7 MB for
-  // armadillo kept for nothing otherwise).
-  std::vector<std::uint32_t>().swap(packed.words);
   const auto stride = static_cast<GLsizei>(to_size(groups) * 4 * sizeof(std::uint32_t));
   for (int g = 0; g < groups; ++g) {
     glEnableVertexAttribArray(static_cast<GLuint>(2 + g));
