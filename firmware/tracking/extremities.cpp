@@ -11,6 +11,9 @@ namespace {
 using Index = std::size_t;
 using J = Joint;
 constexpr float kFar = 1e30f;
+// The shoulders' placement on the body's axis, in statures: their height over the floor and their
+// distance from the axis (the body model's proportions); the hand in front measures from them too.
+constexpr double kShoulderHeight = 0.818, kShoulderAcross = 0.105;
 
 // Dijkstra over the user's depth-continuous 8-neighbourhood from the points already at a finite
 // distance in `dist` (their values are kept), lowering `dist` and recording `previous`.
@@ -210,8 +213,10 @@ void extremity_proposals(const UserPoints& user, const BodyModel& model, Extremi
   if (hands[0] < 0 || hands[1] < 0) {
     const double front = user.point[static_cast<Index>(source)].z() - 60;
     const Eigen::Vector3d shoulder[2] = {
-        F.to_camera(Eigen::Vector3d(torso_point.x() - 0.105 * S, 0.818 * S, user.centroid.z())),
-        F.to_camera(Eigen::Vector3d(torso_point.x() + 0.105 * S, 0.818 * S, user.centroid.z()))};
+        F.to_camera(Eigen::Vector3d(torso_point.x() - kShoulderAcross * S, kShoulderHeight * S,
+                                    user.centroid.z())),
+        F.to_camera(Eigen::Vector3d(torso_point.x() + kShoulderAcross * S, kShoulderHeight * S,
+                                    user.centroid.z()))};
     std::int32_t pick[2] = {-1, -1};
     double far[2] = {0.25 * S, 0.25 * S};
     int unreached = 0;
@@ -259,12 +264,12 @@ void extremity_proposals(const UserPoints& user, const BodyModel& model, Extremi
   const auto on_axis = [&](double height, double across) {
     return F.to_camera(Eigen::Vector3d(torso_point.x() + across, height, depth));
   };
-  const double hc = 0.53 * S, sc = 0.818 * S;
+  const double hc = 0.53 * S, sc = kShoulderHeight * S;
   set(J::HipCenter, on_axis(hc, 0), 0.5f);
   set(J::Spine, on_axis(hc + 0.2 * (sc - hc), 0), 0.5f);
   set(J::ShoulderCenter, on_axis(sc, 0), 0.5f);
-  set(J::ShoulderLeft, on_axis(sc, -0.105 * S), 0.4f);
-  set(J::ShoulderRight, on_axis(sc, 0.105 * S), 0.4f);
+  set(J::ShoulderLeft, on_axis(sc, -kShoulderAcross * S), 0.4f);
+  set(J::ShoulderRight, on_axis(sc, kShoulderAcross * S), 0.4f);
   set(J::HipLeft, on_axis(0.51 * S, -0.06 * S), 0.4f);
   set(J::HipRight, on_axis(0.51 * S, 0.06 * S), 0.4f);
   // The learned offsets, from the floor frame to the camera's.
